@@ -1,0 +1,5 @@
+"""Allow ``python -m dihw``."""
+
+from dihw.cli import main
+
+raise SystemExit(main())
