@@ -109,7 +109,10 @@ def load_materials(extra: str | os.PathLike[str] | None = None) -> dict[str, Mat
 
 
 def get_material(name: str, table: dict[str, Material] | None = None) -> Material:
-    """Look up a material by name; an unknown name lists the known ones."""
+    """Look up a material by ``name`` in ``table`` (default: the bundled table).
+
+    An unknown name raises an :class:`~dihw.errors.InputError` listing the known ones.
+    """
     table = _bundled() if table is None else table
     try:
         return table[name]

@@ -39,7 +39,17 @@ def disc_inertia(d_o: Any, d_i: Any, t: Any, density: Any) -> Any:
 
 
 def disc_mass(d_o: Any, d_i: Any, t: Any, density: Any) -> Any:
-    """Mass m = π ρ t (d_o² − d_i²) / 4, kg (same arguments as :func:`disc_inertia`)."""
+    """Mass m = π ρ t (d_o² − d_i²) / 4, kg.
+
+    Parameters
+    ----------
+    d_o, d_i : array_like
+        Outer and inner diameters, m.
+    t : array_like
+        Thickness, m.
+    density : array_like
+        Density, kg/m³.
+    """
     return np.pi * density * t * (d_o**2 - d_i**2) / 4.0
 
 

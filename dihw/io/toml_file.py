@@ -13,7 +13,7 @@ __all__ = ["load_toml"]
 
 
 def load_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read a TOML file into a dict.
+    """Read the TOML file at ``path`` into a dict.
 
     Raises
     ------
