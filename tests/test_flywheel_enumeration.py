@@ -161,3 +161,22 @@ def test_run_writes_every_file(tmp_path):
     assert len(pd.read_csv(files["pareto"])) == len(result.pareto)
     png = files["plot"].read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+
+
+def test_gear_ratio_axis_multiplies_inertance_by_its_square(tmp_path):
+    from dihw.flywheel.spec_file import spec_from_dict
+
+    data = {
+        "enumeration": {"mechanism": "ball_screw", "target_inertance": 6.0,
+                        "materials": ["Al"], "tolerance_pct": 1.0},
+        "grid": {"d_o": {"values": [0.1]}, "d_i": {"values": [0.0]}, "t": {"values": [0.005]},
+                 "lead": {"values": [0.02]}, "gear_ratio": {"values": [1.0, 2.0, 3.0]}},
+    }
+    r = enumerate_designs(spec_from_dict(data))
+    table = r.sample.sort_values("gear_ratio")
+    b = table["inertance_kg"].to_numpy()
+    assert b[1] / b[0] == pytest.approx(4.0) and b[2] / b[0] == pytest.approx(9.0)
+    from dihw.flywheel import BallScrew, disc_inertia
+
+    expected = BallScrew(0.02).with_gears(3.0).inertance(disc_inertia(0.1, 0.0, 0.005, 2700.0))
+    assert b[2] == pytest.approx(expected, rel=1e-12)

@@ -1,0 +1,6 @@
+"""The end-to-end chain: design -> flywheel -> eddy damping -> car -> report."""
+
+from dihw.pipeline.cache import StageCache, input_hash
+from dihw.pipeline.report import Check, Figure, Report, Section, Table
+
+__all__ = ["Check", "Figure", "Report", "Section", "StageCache", "Table", "input_hash"]
