@@ -180,3 +180,17 @@ def test_gear_ratio_axis_multiplies_inertance_by_its_square(tmp_path):
 
     expected = BallScrew(0.02).with_gears(3.0).inertance(disc_inertia(0.1, 0.0, 0.005, 2700.0))
     assert b[2] == pytest.approx(expected, rel=1e-12)
+
+
+def test_overlapping_diameter_ranges_skip_invalid_discs():
+    from dihw.flywheel.spec_file import spec_from_dict
+
+    data = {
+        "enumeration": {"mechanism": "rack_pinion", "target_inertance": 1.0, "materials": ["Al"]},
+        "grid": {"d_o": {"values": [0.02, 0.03, 0.04]}, "d_i": {"values": [0.01, 0.03]},
+                 "t": {"values": [0.005]}, "pinion_diameter": {"values": [0.02]}},
+    }
+    r = enumerate_designs(spec_from_dict(data))
+    assert r.n_designs == 4  # (0.02|0.03|0.04, 0.01) and (0.04, 0.03)
+    assert r.summary()["n_skipped"] == 2
+    assert (r.sample["d_i_m"] < r.sample["d_o_m"]).all()

@@ -205,7 +205,8 @@ class EnumerationResult:
     spec : EnumerationSpec
         What was enumerated.
     n_designs, n_feasible : int
-        Valid grid points, and those passing the stress and speed checks.
+        Valid grid points (d_i < d_o; the summary's ``n_skipped`` counts the
+        others), and those passing the stress and speed checks.
     b_min, b_max : float
         Range of inertance over all valid designs, kg.
     pareto : pandas.DataFrame
@@ -263,6 +264,7 @@ class EnumerationResult:
             "strut_speed": spec.strut_speed,
             "safety_factor": spec.safety_factor,
             "n_designs": self.n_designs,
+            "n_skipped": self.spec.grid.size - self.n_designs,
             "n_feasible": self.n_feasible,
             "n_pareto": len(self.pareto),
             "b_min": self.b_min,
