@@ -1,0 +1,119 @@
+"""Peak-amplitude models of a free decay with viscous and Coulomb (dry) damping.
+
+For a linear oscillator ``m x'' + c x' + k x + F sign(x') = 0`` released from
+rest, every half-cycle is an exact damped cosine about the shifted
+equilibrium ``±e`` with ``e = F / k``. The successive extreme amplitudes
+``A_n`` (one per half-cycle) therefore obey exactly
+
+    A_{n+1} = q A_n - (1 + q) e,    q = exp(-pi zeta / sqrt(1 - zeta^2)),
+
+so ``A_n = q^n (A_0 - A*) + A*`` with ``A* = -(1 + q) e / (1 - q)``. The
+limits are the pure viscous decay ``A_n = A_0 q^n`` (``e = 0``) and the pure
+Coulomb decay ``A_n = A_0 - 2 e n`` (``q = 1``): a constant fraction or a
+constant amount lost per half-cycle. This holds for the half peak-to-peak
+amplitude too, which is why a zero offset does not bias the fit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["MODELS", "amplitudes", "delta_from_q", "pendulum_amplitudes", "zeta_from_delta"]
+
+#: Decay models and the parameters each frees (besides the start amplitudes).
+MODELS: dict[str, tuple[str, ...]] = {
+    "viscous": ("q",),
+    "coulomb": ("e",),
+    "combined": ("q", "e"),
+}
+
+
+def amplitudes(n: np.ndarray, a0: np.ndarray, q: float, e: float) -> np.ndarray:
+    """Extreme amplitude after ``n`` half-cycles (same unit as ``a0`` and ``e``).
+
+    Parameters
+    ----------
+    n : ndarray
+        Half-cycle count from the segment's first extreme.
+    a0 : ndarray
+        First amplitude of each point's segment (broadcast with ``n``).
+    q : float
+        Viscous amplitude ratio per half-cycle (1 = no viscous damping).
+    e : float
+        Coulomb offset ``F / k`` (0 = no dry friction).
+    """
+    n = np.asarray(n, dtype=float)
+    if abs(1.0 - q) < 1e-12:
+        return a0 - 2.0 * e * n
+    a_star = -(1.0 + q) * e / (1.0 - q)
+    return q**n * (a0 - a_star) + a_star
+
+
+def delta_from_q(q: float) -> float:
+    """Logarithmic decrement per full cycle from the half-cycle ratio ``q``."""
+    return -2.0 * float(np.log(q))
+
+
+def zeta_from_delta(delta: float) -> float:
+    """Damping ratio ``zeta = delta / sqrt(4 pi^2 + delta^2)`` (exact for viscous damping)."""
+    return float(delta / np.sqrt(4.0 * np.pi**2 + delta**2))
+
+
+def _viscous_work(a: np.ndarray) -> np.ndarray:
+    """G(A) = (1/omega0²) ∫ theta' dtheta over one half swing of a pendulum of amplitude A.
+
+    With sin(theta/2) = k sin(phi), k = sin(A/2): G = 4 k² ∫ cos²phi / sqrt(1 - k² sin²phi)
+    over phi in [-pi/2, pi/2] (Gauss-Legendre); G -> pi A² / 2 for small A.
+    """
+    x, w = np.polynomial.legendre.leggauss(24)
+    phi = 0.5 * np.pi * x
+    k = np.sin(0.5 * np.asarray(a, dtype=float))[..., None]
+    integrand = np.cos(phi) ** 2 / np.sqrt(1.0 - (k * np.sin(phi)) ** 2)
+    return 4.0 * k[..., 0] ** 2 * (0.5 * np.pi) * np.sum(w * integrand, axis=-1)
+
+
+def pendulum_amplitudes(n: np.ndarray, a0: np.ndarray, zeta: float, e: float) -> np.ndarray:
+    """Extreme amplitudes (rad) of a large-swing pendulum with viscous and Coulomb damping.
+
+    Energy balance per half swing of ``theta'' + 2 zeta w0 theta' + w0² (sin theta + e
+    sign theta') = 0``::
+
+        cos A_{n+1} - cos A_n = e (A_n + A_{n+1}) + 2 zeta G((A_n + A_{n+1}) / 2)
+
+    (:func:`_viscous_work`; the velocity profile of the undamped swing at the mean amplitude).
+    For small angles this is the linear law of :func:`amplitudes` with
+    ``q = exp(-pi zeta)``. Solved by fixed-point iteration; an amplitude that
+    would cross zero is set to 0 (the pendulum stuck).
+
+    Parameters
+    ----------
+    n : ndarray of int
+        Half-cycle index of each point (0, 1, 2, ... per segment).
+    a0 : ndarray
+        First amplitude of each point's segment in rad.
+    zeta : float
+        Viscous damping ratio.
+    e : float
+        Friction torque over ``m g l`` (rad).
+    """
+    n = np.asarray(n, dtype=int)
+    a0 = np.broadcast_to(np.asarray(a0, dtype=float), n.shape)
+    out = np.empty(n.shape)
+    n_max = int(n.max()) if n.size else 0
+    starts = np.unique(a0)
+    table = {}
+    for start in starts:
+        seq = np.empty(n_max + 1)
+        seq[0] = a = min(float(start), 3.1)
+        for i in range(1, n_max + 1):
+            nxt = a
+            for _ in range(4):
+                c = np.cos(a) + e * (a + nxt) + 2.0 * zeta * _viscous_work(0.5 * (a + nxt))
+                nxt = float(np.arccos(np.clip(c, -1.0, 1.0)))
+            a = nxt if c < 1.0 else 0.0
+            seq[i] = a
+        table[start] = seq
+    for start, seq in table.items():
+        sel = a0 == start
+        out[sel] = seq[n[sel]]
+    return out

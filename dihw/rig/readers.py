@@ -1,0 +1,437 @@
+"""Readers for rig measurement files: tables (CSV/TSV/Excel) and one-column logs.
+
+Every value leaves here in SI. Units come from the column header suffix
+(``x_mm``, ``added_mass_g``, ``speed_rad_s``, ``t_us``) or from a sidecar TOML
+next to the file (same stem, ``.toml``) or given explicitly::
+
+    [columns.time]          # one table per role
+    name = "t"              # header name in the file (or index = 0)
+    unit = "ms"             # any pint unit of the role's dimension
+    [log]                   # only for one-column logs
+    quantity = "angle"      # role of the single column
+    unit = "deg"
+    sample_rate = "1000 Hz"
+    [truth]                 # written by the rig simulator; returned as is
+
+Validation is strict and names file, column and row: missing or non-numeric
+cells, unknown units, non-monotone or duplicated timestamps and too few points
+are :class:`~dihw.errors.DataFileError` / :class:`~dihw.errors.InputError`.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import DataFileError, InputError
+from dihw.io.toml_file import load_toml
+from dihw.units import to_si
+
+__all__ = [
+    "ROLE_DIMENSIONS",
+    "Record",
+    "check_timestamps",
+    "expand_paths",
+    "read_log",
+    "read_record",
+    "read_table",
+    "require_points",
+    "unit_factor",
+]
+
+#: Column roles understood by the rig analyses and the dimension of each.
+ROLE_DIMENSIONS: dict[str, str] = {
+    "time": "time",
+    "displacement": "length",
+    "angle": "angle",
+    "mass": "mass",
+    "force": "force",
+    "speed": "angular_velocity",
+    "torque": "torque",
+    "set": "dimensionless",
+}
+
+# header words that identify a role (matched against the name without its unit suffix)
+_ROLE_WORDS: dict[str, tuple[str, ...]] = {
+    "time": ("time", "t", "timestamp", "revolution_time", "rev_time"),
+    "displacement": ("displacement", "deflection", "x", "z", "position", "distance", "z_s"),
+    "angle": ("angle", "theta", "phi"),
+    "mass": ("mass", "added_mass", "load_mass", "m"),
+    "force": ("force", "load", "f"),
+    "speed": ("speed", "omega", "angular_speed"),
+    "torque": ("torque",),
+    "set": ("set", "run", "series"),
+}
+
+# unit suffixes of header names (``speed_rad_s``) and the pint unit they mean
+_SUFFIX_UNITS: dict[str, str] = {
+    "m": "m", "mm": "mm", "cm": "cm", "um": "µm", "µm": "µm",
+    "s": "s", "ms": "ms", "us": "µs", "µs": "µs",
+    "g": "g", "kg": "kg", "N": "N", "kN": "kN", "mN": "mN",
+    "N_m": "N*m", "Nm": "N*m", "mN_m": "mN*m",
+    "rad": "rad", "deg": "deg", "rad_s": "rad/s", "rpm": "rpm", "Hz": "Hz",
+}
+
+
+@dataclass(frozen=True)
+class Record:
+    """One measured record in SI units.
+
+    Attributes
+    ----------
+    path : str
+        Where it came from.
+    columns : dict of str to ndarray
+        Role (``"time"``, ``"displacement"``, ...) to values in SI (s, m, rad,
+        kg, N, rad/s, N·m). A ``"set"`` column keeps its labels as strings.
+    units : dict of str to str
+        The unit each role had in the file.
+    meta : dict
+        Header metadata of logs and the sidecar's ``[meta]`` table.
+    truth : dict
+        The simulator's ``[truth]`` table (empty for measured files).
+    """
+
+    path: str
+    columns: dict[str, np.ndarray]
+    units: dict[str, str] = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
+    truth: dict[str, Any] = field(default_factory=dict)
+
+    def get(self, role: str) -> np.ndarray:
+        """Values of ``role`` in SI; InputError naming the roles present if missing."""
+        if role not in self.columns:
+            raise DataFileError(self.path, "column", role,
+                                f"is needed but not found; the file has {sorted(self.columns)}"
+                                " (map it with --column ROLE=NAME or a sidecar [columns] table)")
+        return self.columns[role]
+
+    def split_sets(self) -> list[Record]:
+        """One record per distinct ``set`` label (the record itself if it has none)."""
+        if "set" not in self.columns:
+            return [self]
+        labels = self.columns["set"]
+        out = []
+        for label in dict.fromkeys(labels.tolist()):
+            keep = labels == label
+            cols = {k: v[keep] for k, v in self.columns.items() if k != "set"}
+            out.append(Record(f"{self.path}[set={label}]", cols, self.units, self.meta,
+                              self.truth))
+        return out
+
+
+def unit_factor(unit: str, dimension: str, field_name: str) -> float:
+    """SI value of one ``unit`` of ``dimension`` (``unit_factor("mm", "length", ...)`` = 1e-3).
+
+    Raises
+    ------
+    InputError
+        For an unknown unit or one of the wrong dimension.
+    """
+    if dimension == "dimensionless" and unit in ("", "1"):
+        return 1.0
+    return to_si(f"1 {unit}", dimension, field_name)
+
+
+def expand_paths(patterns: Iterable[str | os.PathLike[str]]) -> list[Path]:
+    """Expand files and glob patterns (sorted, duplicates dropped); error if one matches nothing."""
+    out: list[Path] = []
+    for pattern in patterns:
+        text = os.fspath(pattern)
+        matches = sorted(glob.glob(text)) if any(ch in text for ch in "*?[") else [text]
+        if not matches:
+            raise InputError("files", text, "the pattern matches no file")
+        for match in matches:
+            path = Path(match)
+            if not path.is_file():
+                raise InputError("file", str(path), "does not exist or is not a file")
+            if path not in out:
+                out.append(path)
+    return out
+
+
+def _sidecar(path: Path, sidecar: str | os.PathLike[str] | None) -> dict[str, Any]:
+    if sidecar is not None:
+        return load_toml(sidecar)
+    beside = path.with_suffix(".toml")
+    return load_toml(beside) if beside.is_file() and beside != path else {}
+
+
+def _split_suffix(name: str) -> tuple[str, str | None]:
+    """``"speed_rad_s"`` -> ``("speed", "rad/s")``; no known suffix -> ``(name, None)``."""
+    parts = name.strip().split("_")
+    for n in (3, 2, 1):
+        if len(parts) > n:
+            suffix = "_".join(parts[-n:])
+            if suffix in _SUFFIX_UNITS:
+                return "_".join(parts[:-n]), _SUFFIX_UNITS[suffix]
+    return name.strip(), None
+
+
+def _role_of(stem: str) -> str | None:
+    key = stem.lower()
+    for role, words in _ROLE_WORDS.items():
+        if key in words or any(key.endswith("_" + w) for w in words if len(w) > 1):
+            return role
+    return None
+
+
+def _numeric(values: list[str], path: str, column: str, first_row: int) -> np.ndarray:
+    out = np.empty(len(values))
+    for i, text in enumerate(values):
+        cell = str(text).strip()
+        if cell == "" or cell.lower() in ("nan", "na", "n/a", "none", "null"):
+            raise DataFileError(path, f"column {column!r}", cell, "missing value",
+                                row=first_row + i)
+        try:
+            out[i] = float(cell)
+        except ValueError:
+            raise DataFileError(path, f"column {column!r}", cell, "is not a number",
+                                row=first_row + i) from None
+        if not np.isfinite(out[i]):
+            raise DataFileError(path, f"column {column!r}", cell, "is not finite",
+                                row=first_row + i)
+    return out
+
+
+def _read_frame(path: Path, sheet: Any) -> Any:
+    import pandas as pd
+
+    suffix = path.suffix.lower()
+    kw = {"dtype": str, "keep_default_na": False}
+    try:
+        if suffix in (".xlsx", ".xlsm", ".xls"):
+            return pd.read_excel(path, sheet_name=sheet if sheet is not None else 0, **kw)
+        if suffix in (".tsv", ".tab"):
+            return pd.read_csv(path, sep="\t", **kw)
+        if suffix == ".csv":
+            return pd.read_csv(path, sep=",", skipinitialspace=True, **kw)
+        return pd.read_csv(path, sep=None, engine="python", skipinitialspace=True, **kw)
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise DataFileError(str(path), "file", path.name, f"cannot be read as a table: {exc}")\
+            from None
+
+
+def read_table(
+    path: str | os.PathLike[str],
+    *,
+    sidecar: str | os.PathLike[str] | None = None,
+    columns: Mapping[str, str] | None = None,
+    units: Mapping[str, str] | None = None,
+) -> Record:
+    """Read a CSV, TSV or Excel table of rig data into SI.
+
+    Parameters
+    ----------
+    path : path-like
+        ``.csv``, ``.tsv``/``.tab``, ``.xlsx``, or any delimited text.
+    sidecar : path-like, optional
+        Sidecar TOML; by default ``<stem>.toml`` beside the file if present.
+    columns : mapping, optional
+        Role to header name, overriding header detection and the sidecar.
+    units : mapping, optional
+        Role to unit string, overriding header suffixes and the sidecar.
+
+    Returns
+    -------
+    Record
+        Only the columns whose role is known; unrecognised columns are ignored.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("file", str(path), "does not exist or is not a file")
+    side = _sidecar(path, sidecar)
+    frame = _read_frame(path, side.get("meta", {}).get("sheet"))
+    header = [str(c).strip() for c in frame.columns]
+    spec: dict[str, dict[str, Any]] = {}
+    for name in header:
+        stem, unit = _split_suffix(name)
+        role = _role_of(stem)
+        if role is not None and role not in spec:
+            spec[role] = {"name": name, "unit": unit}
+    for role, entry in dict(side.get("columns", {})).items():
+        spec[role] = {"name": entry.get("name", entry.get("index")), "unit": entry.get("unit")}
+    for role, name in dict(columns or {}).items():
+        spec.setdefault(role, {})["name"] = name
+        spec[role].setdefault("unit", _split_suffix(name)[1])
+    for role, unit in dict(units or {}).items():
+        spec.setdefault(role, {"name": None})["unit"] = unit
+    return _build(path, frame, header, spec, side)
+
+
+def _build(path: Path, frame: Any, header: list[str], spec: dict[str, dict[str, Any]],
+           side: dict[str, Any]) -> Record:
+    cols: dict[str, np.ndarray] = {}
+    used_units: dict[str, str] = {}
+    for role, entry in spec.items():
+        if role not in ROLE_DIMENSIONS:
+            raise InputError("column role", role, f"unknown; expected one of {sorted(ROLE_DIMENSIONS)}")
+        name = entry.get("name")
+        if isinstance(name, int):
+            if not 0 <= name < len(header):
+                raise DataFileError(str(path), f"column {role!r} index", name, "out of range")
+            name = header[name]
+        if name not in header:
+            raise DataFileError(str(path), f"column {role!r}", name,
+                                f"not in the header {header}")
+        raw = frame.iloc[:, header.index(name)].tolist()
+        if role == "set":
+            cols[role] = np.asarray([str(v).strip() for v in raw])
+            continue
+        unit = entry.get("unit")
+        if unit is None:
+            raise DataFileError(str(path), f"column {name!r}", name,
+                                "has no unit: name it like 'x_mm' or give the unit in a sidecar"
+                                " [columns] table or with --unit ROLE=UNIT")
+        factor = unit_factor(unit, ROLE_DIMENSIONS[role], f"unit of column {name!r}")
+        cols[role] = _numeric(raw, str(path), name, first_row=2) * factor
+        used_units[role] = unit
+    if not cols:
+        raise DataFileError(str(path), "header", header,
+                            "no column with a known role (time, displacement, angle, mass, force,"
+                            " speed, torque); map them with a sidecar or --column")
+    return Record(str(path), cols, used_units, dict(side.get("meta", {})),
+                  dict(side.get("truth", {})))
+
+
+def read_log(
+    path: str | os.PathLike[str],
+    *,
+    quantity: str | None = None,
+    unit: str | None = None,
+    sample_rate: float | str | None = None,
+    sidecar: str | os.PathLike[str] | None = None,
+) -> Record:
+    """Read a plain one-column log (one value per line) sampled at a fixed rate.
+
+    The log may start with a metadata header: a line of comma-separated names
+    and a line of their values (``trigger_start_deg, sample_rate,
+    duration_sec`` / ``90, 1000, 5``), or a single header name with a unit
+    suffix (``angle_deg``). ``sample_rate`` (Hz) then comes from the header if
+    not given.
+
+    Parameters
+    ----------
+    path : path-like
+        The log file.
+    quantity : str, optional
+        Role of the values (``"angle"``, ``"displacement"``, ``"time"`` for
+        revolution timestamps, ``"speed"``). Default: from the header or the
+        sidecar ``[log]`` table, else ``"displacement"``.
+    unit : str, optional
+        Unit of the values (``"deg"``, ``"mm"``, ``"us"``).
+    sample_rate : float or str, optional
+        Sampling rate in Hz (or ``"1 kHz"``); not needed for timestamp logs.
+    sidecar : path-like, optional
+        Sidecar TOML with a ``[log]`` table.
+
+    Returns
+    -------
+    Record
+        Columns ``time`` (s, from the sample rate, unless the log is itself
+        timestamps) and the quantity in SI.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("file", str(path), "does not exist or is not a file")
+    side = _sidecar(path, sidecar)
+    log = dict(side.get("log", {}))
+    lines = [ln.strip() for ln in path.read_text(encoding="utf-8", errors="replace").splitlines()]
+    first_row = 1
+    meta: dict[str, Any] = dict(side.get("meta", {}))
+    header_unit = None
+    header_role = None
+    if lines and re.search(r"[A-Za-z]", lines[0]):
+        names = [n.strip() for n in lines[0].split(",")]
+        if len(names) > 1 and len(lines) > 1:
+            vals = [v.strip() for v in lines[1].split(",")]
+            meta.update({n: v for n, v in zip(names, vals, strict=False)})
+            lines, first_row = lines[2:], 3
+        else:
+            stem, header_unit = _split_suffix(names[0])
+            header_role = _role_of(stem)
+            lines, first_row = lines[1:], 2
+    numbered = [(i + first_row, ln) for i, ln in enumerate(lines) if ln]
+    quantity = quantity or log.get("quantity") or header_role or "displacement"
+    if quantity not in ROLE_DIMENSIONS or quantity == "set":
+        raise InputError("quantity", quantity, f"unknown; expected one of {sorted(ROLE_DIMENSIONS)}")
+    unit = unit or log.get("unit") or header_unit
+    if unit is None:
+        raise DataFileError(str(path), "unit", None,
+                            "the log's unit is unknown: give --unit or a sidecar [log] unit")
+    factor = unit_factor(unit, ROLE_DIMENSIONS[quantity], f"unit of {path.name}")
+    values = np.empty(len(numbered))
+    for j, (row, text) in enumerate(numbered):
+        values[j] = _numeric([text], str(path), quantity, first_row=row)[0]
+    values *= factor
+    cols = {quantity: values}
+    if quantity != "time":
+        rate = sample_rate if sample_rate is not None else log.get("sample_rate",
+                                                                     meta.get("sample_rate"))
+        if rate is None:
+            raise DataFileError(str(path), "sample_rate", None,
+                                "unknown: give --sample-rate or a sidecar [log] sample_rate")
+        rate_hz = to_si(_maybe_number(rate), "frequency", "sample_rate")
+        if rate_hz <= 0:
+            raise InputError("sample_rate", rate, "must be positive")
+        cols["time"] = np.arange(values.size) / rate_hz
+    return Record(str(path), cols, {quantity: unit}, meta, dict(side.get("truth", {})))
+
+
+def _maybe_number(value: Any) -> Any:
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
+def read_record(path: str | os.PathLike[str], **kwargs: Any) -> Record:
+    """Read a table or a one-column log, chosen by content.
+
+    ``.csv``/``.tsv``/``.xlsx`` and delimited text with several columns are
+    tables (:func:`read_table`); text files with one value per line are logs
+    (:func:`read_log`). Keyword arguments go to the chosen reader.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("file", str(path), "does not exist or is not a file")
+    suffix = path.suffix.lower()
+    log_keys = {"quantity", "unit", "sample_rate"}
+    table_keys = {"columns", "units"}
+    if suffix not in (".csv", ".tsv", ".tab", ".xlsx", ".xlsm", ".xls") and _is_log(path):
+        return read_log(path, **{k: v for k, v in kwargs.items() if k not in table_keys})
+    return read_table(path, **{k: v for k, v in kwargs.items() if k not in log_keys})
+
+
+def _is_log(path: Path) -> bool:
+    lines = [ln for ln in path.read_text(encoding="utf-8", errors="replace").splitlines()[:50]
+             if ln.strip()]
+    body = lines[2:] if len(lines) > 2 else lines
+    return all(len(re.split(r"[,\t; ]+", ln.strip())) == 1 for ln in body)
+
+
+def check_timestamps(time: np.ndarray, path: str, field_name: str = "time") -> None:
+    """Raise DataFileError at the first duplicated or decreasing timestamp (row is 1-based)."""
+    step = np.diff(np.asarray(time, dtype=float))
+    bad = np.flatnonzero(step <= 0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        kind = "duplicated timestamp" if step[bad[0]] == 0 else "timestamps not increasing"
+        raise DataFileError(path, field_name, float(time[i]),
+                            f"{kind} (previous {float(time[i - 1])!r}); timestamps must increase",
+                            row=i + 1)
+
+
+def require_points(n: int, minimum: int, what: str, where: str) -> None:
+    """InputError if ``n < minimum`` (``what`` names the thing counted)."""
+    if n < minimum:
+        raise InputError(f"{where}: {what}", n, f"too few; at least {minimum} are needed")
