@@ -185,7 +185,7 @@ def _fit_model(name: str, ex: Extremes, use_drift: bool, large_angle: bool = Fal
     rss_eff = max(rss, 1e-300 * m)
     aicc = m * np.log(rss_eff / m) + 2 * p + (2 * p * (p + 1) / (m - p - 1) if m - p - 1 > 0
                                               else np.inf)
-    o, d, a0, q, e = unpack(sol.x)
+    o, d, *_ = unpack(sol.x)
     a_meas = s * (y - o - d * (t - tm))
     ss = float(np.sum((a_meas - a_meas.mean()) ** 2))
     r2 = 1.0 - rss / ss if ss > 0 else 1.0
@@ -228,7 +228,8 @@ def _half_periods(ex: Extremes, offset: float, large_angle: bool) -> np.ndarray:
     out = []
     for g in np.unique(ex.segment):
         sel = ex.segment == g
-        tt, vv = ex.times[sel], ex.values[sel]
+        # the first extreme of a segment follows the hand or a kick: its timing is not free
+        tt, vv = ex.times[sel][1:], ex.values[sel][1:]
         if tt.size < 2:
             continue
         half = np.diff(tt)
@@ -302,8 +303,10 @@ def analyse_decay(time: np.ndarray, value: np.ndarray, *, mass: float | None = N
         dz = 4 * np.pi**2 / (4 * np.pi**2 + delta**2) ** 1.5 * 2.0 / q
         zeta_std = float(dz * q_std)
     half = _half_periods(ex, offset, large_angle)
-    t_d = 2.0 * float(half.mean())
-    t_d_std = 2.0 * float(half.std(ddof=1) / np.sqrt(half.size)) if half.size > 1 else 0.0
+    # median: one disturbed half-cycle must not move the frequency; its standard error is
+    # about 1.25 times that of the mean for Gaussian scatter
+    t_d = 2.0 * float(np.median(half))
+    t_d_std = 2.5 * float(half.std(ddof=1) / np.sqrt(half.size)) if half.size > 1 else 0.0
     f_d = 1.0 / t_d
     f_d_std = t_d_std / t_d**2
     f_n = f_d / np.sqrt(1.0 - zeta**2)

@@ -12,8 +12,9 @@ Steps, each there for a real-data problem:
 5. each lobe's extreme refined by a least-squares parabola through all raw
    samples in the top of the lobe (flat, quantised tops; low sampling rates,
    where three samples give an interpolated vertex);
-6. the first lobe (release: the hand moves the mass before letting go) and an
-   unfinished last lobe are dropped, and a lobe that is larger than the one
+6. the first lobe (release: the hand moves the mass before letting go), any
+   irregular lobes after it, ``skip`` more extremes (the release point itself)
+   and an unfinished last lobe are dropped, and a lobe that is larger than the one
    before it starts a new decay segment (re-excitation).
 """
 
@@ -63,21 +64,38 @@ class Extremes:
 
 
 def _despike(y: np.ndarray) -> tuple[np.ndarray, int]:
-    from scipy.ndimage import median_filter
+    """Replace isolated spikes by the mean of their neighbours.
 
-    med = median_filter(y, size=7, mode="nearest")
-    resid = y - med
-    sigma = _MAD_TO_SIGMA * float(np.median(np.abs(resid)))
-    floor = 1e-9 * max(float(np.ptp(y)), 1e-300)
-    spikes = np.abs(resid) > 8.0 * max(sigma, floor) + 1e-3 * float(np.ptp(med))
+    A spike is a sample far from the midpoint of its neighbours: more than 8
+    times the upper quartile of that distance over the record (which is set by
+    noise, quantisation steps or the signal's own curvature, whichever is
+    largest; flat stretches where the mass is stuck are left out), and the
+    largest such distance locally.
+    """
     out = y.copy()
-    out[spikes] = med[spikes]
-    return out, int(spikes.sum())
+    count = 0
+    for _ in range(3):
+        d2 = np.zeros_like(out)
+        d2[1:-1] = np.abs(out[1:-1] - 0.5 * (out[:-2] + out[2:]))
+        moving = d2[1:-1][d2[1:-1] > 0]  # a stuck (flat) stretch says nothing about the scale
+        if moving.size == 0:
+            break
+        threshold = 8.0 * float(np.quantile(moving, 0.75)) + 1e-12 * float(np.ptp(out))
+        local_max = np.zeros(out.size, dtype=bool)
+        local_max[1:-1] = (d2[1:-1] >= d2[:-2]) & (d2[1:-1] >= d2[2:])
+        spikes = np.flatnonzero((d2 > threshold) & local_max)
+        if spikes.size == 0:
+            break
+        out[spikes] = 0.5 * (out[spikes - 1] + out[spikes + 1])
+        count += int(spikes.size)
+    return out, count
 
 
 def _dominant_period(u: np.ndarray, dt: float) -> float:
-    n = u.size
-    x = (u - np.polyval(np.polyfit(np.arange(n), u, 1), np.arange(n))) * np.hanning(n)
+    # spectrum of the increments: offsets, drift and a stuck end carry no weight there
+    x = np.diff(u)
+    n = x.size
+    x = (x - x.mean()) * np.hanning(n)
     nfft = 1 << int(np.ceil(np.log2(4 * n)))
     spec = np.abs(np.fft.rfft(x, nfft))
     freqs = np.fft.rfftfreq(nfft, dt)
@@ -112,7 +130,7 @@ def _lobes(centred: np.ndarray, hysteresis: float) -> list[tuple[int, int, int]]
 
 def _refine(t: np.ndarray, y: np.ndarray, centred_raw: np.ndarray, lo: int, hi: int,
             sign: int) -> tuple[float, float]:
-    """Parabola through the samples of the lobe top (>= 70 % of its height)."""
+    """Least-squares polynomial through the samples of the lobe top (>= 70 % of its height)."""
     seg = sign * centred_raw[lo:hi]
     i_max = int(np.argmax(seg))
     top = seg >= 0.7 * seg[i_max]
@@ -130,16 +148,25 @@ def _refine(t: np.ndarray, y: np.ndarray, centred_raw: np.ndarray, lo: int, hi: 
         return float(t[lo + i_max]), float(y[lo + i_max])
     tc = t[j].mean()
     scale = max(float(np.ptp(t[j])), 1e-300)
-    c2, c1, c0 = np.polyfit((t[j] - tc) / scale, y[j], 2)
-    if sign * c2 >= 0:  # not a cap (flat or noisy top): take the mean of the top samples
+    tau = (t[j] - tc) / scale
+    # a cubic where there are enough samples: with dry friction the two sides of a peak have
+    # different curvature (the equilibrium switches at the reversal), which tilts a parabola
+    deg = 3 if j.size >= 6 else 2
+    coef = np.polyfit(tau, y[j], deg)
+    roots = np.roots(np.polyder(coef))
+    roots = roots[np.isreal(roots)].real
+    curv = np.polyval(np.polyder(coef, 2), roots) if roots.size else roots
+    cand = roots[(sign * curv < 0) & (roots >= tau[0]) & (roots <= tau[-1])] if roots.size \
+        else roots
+    if cand.size == 0:  # flat or noisy top: the mean of the top samples
         return float(tc), float(np.mean(y[j]) if right - left > 2 else y[lo + i_max])
-    tau = -c1 / (2 * c2)
-    tau = float(np.clip(tau, (t[j[0]] - tc) / scale, (t[j[-1]] - tc) / scale))
-    return float(tc + tau * scale), float(c0 + c1 * tau + c2 * tau**2)
+    i_ref = (t[lo + i_max] - tc) / scale
+    r = float(cand[np.argmin(np.abs(cand - i_ref))])
+    return float(tc + r * scale), float(np.polyval(coef, r))
 
 
 def find_extremes(time: np.ndarray, value: np.ndarray, *, where: str = "record",
-                  min_cycles: float = 2.0, jump: float = 0.05) -> Extremes:
+                  min_cycles: float = 2.0, jump: float = 0.05, skip: int = 1) -> Extremes:
     """Find the extremes of a free-decay record.
 
     Parameters
@@ -155,6 +182,10 @@ def find_extremes(time: np.ndarray, value: np.ndarray, *, where: str = "record",
     jump : float
         A half peak-to-peak amplitude that exceeds its predecessor by more
         than this fraction starts a new segment (re-excitation).
+    skip : int
+        Extremes dropped after the release lobe: the first free extreme is
+        usually the point where the hand let go, whose shape (held, then
+        released) distorts its refined value and time.
 
     Returns
     -------
@@ -174,7 +205,7 @@ def find_extremes(time: np.ndarray, value: np.ndarray, *, where: str = "record",
     if (t[-1] - t[0]) < min_cycles * period:
         raise InputError(f"{where}: duration", float(t[-1] - t[0]),
                          f"shorter than {min_cycles} periods of {period:.4g} s")
-    n_per = max(int(round(period / dt)), 1)
+    n_per = max(round(period / dt), 1)
     win = max(5, (n_per // 10) | 1)
     smooth = savgol_filter(u, win, 3, mode="interp") if win < u.size and n_per >= 8 else u
     noise = _MAD_TO_SIGMA * float(np.median(np.abs(u - smooth))) if n_per >= 8 else 0.0
@@ -195,9 +226,17 @@ def find_extremes(time: np.ndarray, value: np.ndarray, *, where: str = "record",
     base_raw = np.interp(t, grid, base)
     centred_raw = y_clean - base_raw
     times, values, signs = [], [], []
+    durations = np.array([b - a for a, b, _ in lobes], dtype=float)
+    typical = float(np.median(durations)) if durations.size else 0.0
+    # release: the first lobe starts with the record (the hand), and any following lobe that
+    # is much longer or shorter than a free half-cycle is still the hand's doing
+    n_release = 1
+    while n_release < len(lobes) - 1 and abs(durations[n_release] - typical) > 0.25 * typical:
+        n_release += 1
+    n_release += max(int(skip), 0)
     for n, (a, b, sign) in enumerate(lobes):
-        if n == 0:
-            dropped["release"] += 1  # starts with the record: the hand's release, not free
+        if n < n_release:
+            dropped["release"] += 1
             continue
         if n == len(lobes) - 1 and b >= grid.size - 1:
             dropped["unfinished_end"] += 1

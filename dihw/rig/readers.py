@@ -272,7 +272,8 @@ def _build(path: Path, frame: Any, header: list[str], spec: dict[str, dict[str, 
     used_units: dict[str, str] = {}
     for role, entry in spec.items():
         if role not in ROLE_DIMENSIONS:
-            raise InputError("column role", role, f"unknown; expected one of {sorted(ROLE_DIMENSIONS)}")
+            raise InputError("column role", role,
+                             f"unknown; expected one of {sorted(ROLE_DIMENSIONS)}")
         name = entry.get("name")
         if isinstance(name, int):
             if not 0 <= name < len(header):
@@ -361,7 +362,8 @@ def read_log(
     numbered = [(i + first_row, ln) for i, ln in enumerate(lines) if ln]
     quantity = quantity or log.get("quantity") or header_role or "displacement"
     if quantity not in ROLE_DIMENSIONS or quantity == "set":
-        raise InputError("quantity", quantity, f"unknown; expected one of {sorted(ROLE_DIMENSIONS)}")
+        raise InputError("quantity", quantity,
+                         f"unknown; expected one of {sorted(ROLE_DIMENSIONS)}")
     unit = unit or log.get("unit") or header_unit
     if unit is None:
         raise DataFileError(str(path), "unit", None,

@@ -1,0 +1,261 @@
+"""Two-mass (quarter-car) rig: exact linear model, step-response metrics, run averaging, scaling.
+
+Model (ground displacement ``z_g`` as input, no inerter on the rig)::
+
+    m_s z_s'' = k (z_u - z_s) + c (z_u' - z_s')
+    m_u z_u'' = k_t (z_g - z_u) - k (z_u - z_s) - c (z_u' - z_s')
+
+The step response is evaluated exactly at any times from the eigen-
+decomposition of the state matrix: for a step of height ``u`` from rest,
+``x(t) = V diag((exp(lambda t) - 1) / lambda) V^-1 B u``.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.io.schema import FrozenModel, Quantity, validate
+from dihw.io.toml_file import load_toml
+from dihw.rig.readers import check_timestamps, require_points
+
+__all__ = [
+    "QuarterCar",
+    "StepMetrics",
+    "align_and_average",
+    "compare_step",
+    "load_quarter_car",
+    "plot_step_comparison",
+    "scale_quarter_car",
+    "scaling_factors",
+    "state_space",
+    "step_metrics",
+    "step_response",
+]
+
+
+class QuarterCar(FrozenModel):
+    """Quarter-car parameters (SI or unit strings): masses kg, stiffnesses N/m, damping N·s/m."""
+
+    m_s: Quantity("mass")
+    m_u: Quantity("mass")
+    k: Quantity("stiffness")
+    c: Quantity("damping")
+    k_t: Quantity("stiffness")
+
+
+def load_quarter_car(path: str | os.PathLike[str], table: str = "quarter_car") -> QuarterCar:
+    """Read ``[table]`` (default ``[quarter_car]``) of a design TOML into a :class:`QuarterCar`."""
+    data = load_toml(path)
+    if table not in data:
+        raise InputError(f"{path}: [{table}]", None, "table is missing")
+    qc = validate(QuarterCar, data[table], where=f"{path}:{table}")
+    for name in ("m_s", "m_u", "k", "k_t"):
+        if not getattr(qc, name) > 0:
+            raise InputError(f"{path}:{table}.{name}", getattr(qc, name), "must be positive")
+    if qc.c < 0:
+        raise InputError(f"{path}:{table}.c", qc.c, "must not be negative")
+    return qc
+
+
+def state_space(qc: QuarterCar) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C): state [z_s, z_u, z_s', z_u'], input z_g (m), output rows z_s and z_u (m)."""
+    ms, mu, k, c, kt = qc.m_s, qc.m_u, qc.k, qc.c, qc.k_t
+    a = np.array([
+        [0, 0, 1, 0],
+        [0, 0, 0, 1],
+        [-k / ms, k / ms, -c / ms, c / ms],
+        [k / mu, -(k + kt) / mu, c / mu, -c / mu],
+    ], dtype=float)
+    b = np.array([[0.0], [0.0], [0.0], [kt / mu]])
+    cmat = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
+    return a, b, cmat
+
+
+def step_response(qc: QuarterCar, t: np.ndarray, amplitude: float) -> np.ndarray:
+    """Exact sprung-mass displacement (m) at times ``t`` (s) for a ground step at ``t = 0``.
+
+    Times before 0 give 0. Shape of ``t``.
+    """
+    a, b, cmat = state_space(qc)
+    lam, vec = np.linalg.eig(a)
+    coef = np.linalg.solve(vec, b[:, 0]) * amplitude
+    tt = np.maximum(np.asarray(t, dtype=float), 0.0)
+    growth = np.expm1(np.multiply.outer(tt, lam)) / lam
+    x = (growth * coef) @ vec.T
+    return np.real(x @ cmat[0])
+
+
+@dataclass(frozen=True)
+class StepMetrics:
+    """Step-response figures (s and m): ``percent_overshoot`` is in % of the step size."""
+
+    rise_time: float
+    peak_value: float
+    first_overshoot: float
+    percent_overshoot: float
+    settling_time: float
+    final_value: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict."""
+        return dict(self.__dict__)
+
+
+def _crossing(t: np.ndarray, y: np.ndarray, level: float) -> float:
+    above = np.flatnonzero(y >= level)
+    if above.size == 0:
+        raise InputError("step response", float(np.max(y)), f"never reaches {level:.4g}")
+    i = int(above[0])
+    if i == 0:
+        return float(t[0])
+    return float(t[i - 1] + (level - y[i - 1]) * (t[i] - t[i - 1]) / (y[i] - y[i - 1]))
+
+
+def step_metrics(t: np.ndarray, y: np.ndarray, *, initial: float = 0.0,
+                 final: float | None = None, band: float = 0.02) -> StepMetrics:
+    """Rise time (10-90 %), peak, first overshoot, percent overshoot and settling time.
+
+    Parameters
+    ----------
+    t, y : ndarray
+        Time (s, step at 0) and response (m).
+    initial : float
+        Value before the step.
+    final : float, optional
+        Steady-state value; default the mean of the last 10 % of the record.
+    band : float
+        Settling band as a fraction of the step size.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if final is None:
+        final = float(np.mean(y[-max(y.size // 10, 1):]))
+    size = final - initial
+    if size == 0:
+        raise InputError("step response", final, "final value equals the initial value")
+    yn = (y - initial) / size
+    rise = _crossing(t, yn, 0.9) - _crossing(t, yn, 0.1)
+    # first overshoot: maximum between the first 100 % crossing and the next return below it
+    t100 = np.flatnonzero(yn >= 1.0)
+    if t100.size:
+        i1 = int(t100[0])
+        below = np.flatnonzero(yn[i1:] < 1.0)
+        i2 = i1 + int(below[0]) if below.size else yn.size
+        ip = i1 + int(np.argmax(yn[i1:i2]))
+    else:
+        ip = int(np.argmax(yn))
+    peak = float(y[ip])
+    outside = np.flatnonzero(np.abs(yn - 1.0) > band)
+    settle = float(t[outside[-1] + 1]) if outside.size and outside[-1] + 1 < t.size else (
+        float(t[-1]) if outside.size else float(t[0]))
+    return StepMetrics(float(rise), peak, float(peak - final),
+                       float(100.0 * (peak - final) / size), settle, float(final))
+
+
+def align_and_average(runs: Sequence[tuple[np.ndarray, np.ndarray]], *,
+                      pre_fraction: float = 0.05) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Average repeated step runs aligned at their 50 % crossing.
+
+    Each run's baseline (mean of its first ``pre_fraction`` of samples, which
+    must be before the step) is removed; runs are shifted so their 50 %
+    crossings coincide at ``t = 0``, interpolated onto a common grid (the
+    overlap of all runs, at the median sample interval) and averaged.
+
+    Returns
+    -------
+    t, mean, std : ndarray
+        Common time axis (s, 0 at the 50 % crossing), mean and standard
+        deviation across runs (m, baseline removed).
+    """
+    require_points(len(runs), 1, "runs", "step comparison")
+    shifted = []
+    for i, (t, y) in enumerate(runs):
+        t = np.asarray(t, dtype=float)
+        y = np.asarray(y, dtype=float)
+        require_points(t.size, 20, "samples", f"run {i}")
+        check_timestamps(t, f"run {i}")
+        n0 = max(int(pre_fraction * t.size), 2)
+        y0 = y - float(np.mean(y[:n0]))
+        final = float(np.mean(y0[-max(t.size // 10, 1):]))
+        t50 = _crossing(t, y0 / final, 0.5)
+        shifted.append((t - t50, y0))
+    lo = max(s[0][0] for s in shifted)
+    hi = min(s[0][-1] for s in shifted)
+    dt = float(np.median(np.concatenate([np.diff(s[0]) for s in shifted])))
+    grid = np.arange(lo, hi, dt)
+    stack = np.array([np.interp(grid, ts, ys) for ts, ys in shifted])
+    std = stack.std(axis=0, ddof=1) if len(shifted) > 1 else np.zeros(grid.size)
+    return grid, stack.mean(axis=0), std
+
+
+def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
+                 amplitude: float) -> dict:
+    """Measured (averaged) against simulated step response of the identified rig model.
+
+    The averaged measurement is placed on the model's time axis by matching
+    the 50 % crossings, so the step is at ``t = 0`` for both.
+
+    Returns
+    -------
+    dict
+        ``measured`` and ``model`` metrics, ``difference_pct`` (100 (measured -
+        model) / model per metric) and the arrays ``time``, ``measured_mean``,
+        ``measured_std``, ``model_response`` for plotting.
+    """
+    if not amplitude or not np.isfinite(amplitude):
+        raise InputError("step amplitude", amplitude, "must be a non-zero finite length")
+    t_avg, y_avg, y_std = align_and_average(runs)
+    t_dense = np.linspace(0.0, 10.0 * (t_avg[-1] - t_avg[0]) + 1.0, 20001)
+    y_dense = step_response(qc, t_dense, amplitude)
+    t50_model = _crossing(t_dense, y_dense / amplitude, 0.5)
+    t_meas = t_avg + t50_model
+    keep = t_meas >= 0
+    t_meas, y_meas, y_std = t_meas[keep], y_avg[keep], y_std[keep]
+    y_model = step_response(qc, t_meas, amplitude)
+    m_meas = step_metrics(t_meas, y_meas)
+    m_model = step_metrics(t_meas, y_model, final=amplitude)
+    diff = {key: 100.0 * (getattr(m_meas, key) - getattr(m_model, key)) / getattr(m_model, key)
+            for key in ("rise_time", "peak_value", "first_overshoot", "percent_overshoot",
+                        "settling_time")}
+    return {"measured": m_meas.to_dict(), "model": m_model.to_dict(), "difference_pct": diff,
+            "n_runs": len(runs), "time": t_meas, "measured_mean": y_meas,
+            "measured_std": y_std, "model_response": y_model}
+
+
+def plot_step_comparison(result: dict, path) -> None:
+    """Overlay of the averaged measurement (±1 std band) and the model, to a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t, y, s = result["time"], result["measured_mean"], result["measured_std"]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.fill_between(t, (y - s) * 1e3, (y + s) * 1e3, alpha=0.3, label="measured ±1 std")
+    ax.plot(t, y * 1e3, lw=1, label=f"measured mean of {result['n_runs']} runs")
+    ax.plot(t, result["model_response"] * 1e3, "--", lw=1, label="model")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("sprung-mass displacement (mm)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def scale_quarter_car(qc: QuarterCar, factor: float) -> QuarterCar:
+    """Divide every parameter by ``factor`` (full size -> rig); natural frequencies, damping
+    ratios and responses to a ground displacement are unchanged."""
+    if not factor > 0:
+        raise InputError("scale factor", factor, "must be positive")
+    return QuarterCar(**{k: v / factor for k, v in qc.model_dump().items()})
+
+
+def scaling_factors(full: QuarterCar, scaled: QuarterCar) -> dict[str, float]:
+    """Ratio full / scaled of every parameter (one common value for a consistent scaling)."""
+    return {k: getattr(full, k) / getattr(scaled, k) for k in ("m_s", "m_u", "k", "c", "k_t")}
