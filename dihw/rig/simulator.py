@@ -187,7 +187,7 @@ def eddy_torque(w: np.ndarray, peak_torque: float, peak_speed: float) -> np.ndar
 
 
 def simulate_spindown(path: str | os.PathLike[str], *, inertia: float = 7.5e-4,
-                      c_base: float = 8e-4, coulomb_torque: float = 2e-3,
+                      c_base: float = 8e-5, coulomb_torque: float = 1e-3,
                       eddy_peak_torque: float = 0.0, eddy_peak_speed: float = 300.0,
                       drive_mass: float = 0.5, spool_radius: float = 0.005,
                       thread_length: float = 0.5, jitter: float = 0.0,

@@ -103,7 +103,7 @@ class StiffnessSummary:
 
     n_sets: int
     mean: float
-    std: float
+    std: float | None
     ci95: tuple[float, float]
 
     def to_dict(self) -> dict:
@@ -254,7 +254,7 @@ def summarise_stiffness(fits: Sequence[StiffnessFit]) -> StiffnessSummary:
     k = np.array([fit.k for fit in fits])
     if k.size == 1:
         half = float(stats.t.ppf(0.975, max(fits[0].force.size - 2, 1)) * fits[0].k_std)
-        return StiffnessSummary(1, float(k[0]), float("nan"), (k[0] - half, k[0] + half))
+        return StiffnessSummary(1, float(k[0]), None, (float(k[0] - half), float(k[0] + half)))
     std = float(np.std(k, ddof=1))
     half = float(stats.t.ppf(0.975, k.size - 1) * std / np.sqrt(k.size))
     mean = float(k.mean())

@@ -1,0 +1,196 @@
+"""File-level rig analyses: read files, analyse, return JSON-ready reports, write outputs.
+
+These are the functions the ``dihw rig`` commands call; each takes paths
+(files or glob patterns) and options in SI, and optionally writes its JSON
+report, data CSVs and PNG plots into an output folder.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.io.atomic import write_json, write_text
+from dihw.rig.free_decay import analyse_record, plot_decay, summarise_decays
+from dihw.rig.quarter_car import compare_step, load_quarter_car, plot_step_comparison
+from dihw.rig.readers import expand_paths, read_record
+from dihw.rig.simulator import eddy_curve_from_file
+from dihw.rig.spindown import (
+    analyse_speed_samples,
+    analyse_timestamps,
+    compare_eddy,
+    plot_spindown,
+)
+from dihw.rig.static_test import STANDARD_GRAVITY, fit_record, plot_stiffness, summarise_stiffness
+
+__all__ = ["compare_report", "decay_report", "spindown_report", "stiffness_report"]
+
+_ReaderOpts = Mapping[str, Any]
+
+
+def _csv(path: Path, header: Sequence[str], cols: Sequence[np.ndarray]) -> None:
+    rows = np.column_stack([np.asarray(c, dtype=float) for c in cols])
+    write_text(path, ",".join(header) + "\n"
+               + "\n".join(",".join(f"{v:.9g}" for v in r) for r in rows) + "\n")
+
+
+def stiffness_report(files: Sequence[str | os.PathLike[str]], *, method: str = "huber",
+                     reader: _ReaderOpts | None = None, gravity: float = STANDARD_GRAVITY,
+                     out: str | os.PathLike[str] | None = None) -> dict:
+    """Static load tests: one fit per result set (files and ``set`` columns), plus statistics.
+
+    Parameters
+    ----------
+    files : sequence of path-like
+        Files or glob patterns.
+    method : {"huber", "ols"}
+        Main fit; the other is reported alongside as ``plain`` (OLS) or ``robust``.
+    reader : mapping, optional
+        Options for :func:`dihw.rig.readers.read_record` (``columns``, ``units``, ``sidecar``).
+    gravity : float
+        m/s² for forces from added masses.
+    out : path-like, optional
+        Folder for ``stiffness.json``, ``stiffness_points.csv`` and ``stiffness.png``.
+    """
+    if method not in ("huber", "ols"):
+        raise InputError("method", method, "expected 'huber' or 'ols'")
+    records = [read_record(p, **dict(reader or {})) for p in expand_paths(files)]
+    main, other = [], []
+    for rec in records:
+        main += fit_record(rec, robust=method == "huber", gravity=gravity)
+        other += fit_record(rec, robust=method != "huber", gravity=gravity)
+    sets = []
+    for fit, alt in zip(main, other, strict=True):
+        entry = fit.to_dict()
+        entry["plain" if method == "huber" else "robust"] = {
+            "k": alt.k, "k_std": alt.k_std, "r2": alt.r2, "method": alt.method}
+        sets.append(entry)
+    report = {"method": method, "sets": sets, "summary": summarise_stiffness(main).to_dict()}
+    if out is not None:
+        out = Path(out)
+        _csv(out / "stiffness_points.csv",
+             ["set", "force_N", "displacement_m", "residual_m", "weight"],
+             [np.concatenate([np.full(f.force.size, i + 1) for i, f in enumerate(main)]),
+              np.concatenate([f.force for f in main]),
+              np.concatenate([f.displacement for f in main]),
+              np.concatenate([f.residuals for f in main]),
+              np.concatenate([f.weights for f in main])])
+        plot_stiffness(main, out / "stiffness.png")
+        write_json(out / "stiffness.json", report)
+    return report
+
+
+def decay_report(files: Sequence[str | os.PathLike[str]], *, mass: float | None = None,
+                 stiffness: float | None = None, amplitude: float | None = None,
+                 large_angle: bool = False, reader: _ReaderOpts | None = None,
+                 out: str | os.PathLike[str] | None = None) -> dict:
+    """Free decays: damping, friction and frequency per record, and their spread.
+
+    Parameters are those of :func:`dihw.rig.free_decay.analyse_decay`;
+    ``out`` receives ``decay.json`` and, per record, ``<stem>_extremes.csv``
+    and ``<stem>_decay.png``.
+    """
+    results, records = [], []
+    for p in expand_paths(files):
+        rec = read_record(p, **dict(reader or {}))
+        records.append(rec)
+        results.append(analyse_record(rec, mass=mass, stiffness=stiffness, amplitude=amplitude,
+                                      large_angle=large_angle))
+    report = {"records": [r.to_dict() for r in results], "summary": summarise_decays(results)}
+    if out is not None:
+        out = Path(out)
+        for rec, res in zip(records, results, strict=True):
+            stem = Path(rec.path).stem
+            ex = res.extremes
+            _csv(out / f"{stem}_extremes.csv", ["time_s", "value_SI", "sign", "segment"],
+                 [ex.times, ex.values, ex.signs, ex.segment])
+            quantity = "displacement" if "displacement" in rec.columns else "angle"
+            plot_decay(res, rec.get("time"), rec.get(quantity), out / f"{stem}_decay.png")
+        write_json(out / "decay.json", report)
+    return report
+
+
+def spindown_report(file: str | os.PathLike[str], *, inertia: float,
+                    eddy_curve: str | os.PathLike[str] | None = None,
+                    c_base: float | None = None, coulomb_torque: float | None = None,
+                    base_file: str | os.PathLike[str] | None = None,
+                    reader: _ReaderOpts | None = None,
+                    out: str | os.PathLike[str] | None = None) -> dict:
+    """Spin-down: cleaning, driven/coast split, base-loss fit, optional eddy comparison.
+
+    The file holds revolution timestamps (a ``time`` column only) or speed
+    samples (``time`` and ``speed``). With ``eddy_curve`` (CSV ``speed_rad_s,
+    torque_N_m``) the base losses come from ``c_base`` and ``coulomb_torque``
+    or from a fit of ``base_file`` (a run without magnets), and the report
+    gains ``deviation_pct``.
+    """
+    rec = read_record(file, **({"quantity": "time", **dict(reader or {})}))
+    if "speed" in rec.columns:
+        res = analyse_speed_samples(rec.get("time"), rec.get("speed"), inertia,
+                                    source=rec.path)
+    else:
+        res = analyse_timestamps(rec.get("time"), inertia, source=rec.path,
+                                 fit_base=eddy_curve is None)
+    report = res.to_dict()
+    if eddy_curve is not None:
+        if "speed" in rec.columns:
+            raise InputError("eddy comparison", str(file), "needs revolution timestamps")
+        if base_file is not None:
+            base_rec = read_record(base_file, quantity="time")
+            base = analyse_timestamps(base_rec.get("time"), inertia, source=base_rec.path)
+            c_base, coulomb_torque = base.fit.c, base.fit.coulomb_torque
+            report["base_file"] = str(base_file)
+        if c_base is None or coulomb_torque is None:
+            raise InputError("base damping", None, "an eddy comparison needs the base losses:"
+                             " give --base-file (a run without magnets) or both --c-base and"
+                             " --coulomb-torque")
+        eddy = compare_eddy(res, rec.get("time"), eddy_curve_from_file(eddy_curve),
+                            c_base=c_base, coulomb_torque=coulomb_torque)
+        report.update({"c_base": c_base, "coulomb_torque": coulomb_torque, **eddy})
+    if out is not None:
+        out = Path(out)
+        stem = Path(rec.path).stem
+        _csv(out / f"{stem}_speed.csv", ["time_s", "speed_rad_s", "coast"],
+             [res.time, res.speed, res.coast.astype(float)])
+        plot_spindown(res, out / f"{stem}_spindown.png")
+        write_json(out / "spindown.json", report)
+    return report
+
+
+def compare_report(files: Sequence[str | os.PathLike[str]], model: str | os.PathLike[str], *,
+                   amplitude: float | None = None, reader: _ReaderOpts | None = None,
+                   out: str | os.PathLike[str] | None = None) -> dict:
+    """Averaged step runs against the exact step response of the rig model in ``model``.
+
+    ``amplitude`` (m) defaults to ``[step] amplitude`` of the model file.
+    """
+    from dihw.io.toml_file import load_toml
+    from dihw.units import to_si
+
+    qc = load_quarter_car(model)
+    if amplitude is None:
+        step = load_toml(model).get("step", {})
+        if "amplitude" not in step:
+            raise InputError("amplitude", None, f"not given and {model} has no [step] amplitude")
+        amplitude = to_si(step["amplitude"], "length", "step.amplitude")
+    runs = []
+    for p in expand_paths(files):
+        rec = read_record(p, **dict(reader or {}))
+        runs.append((rec.get("time"), rec.get("displacement")))
+    result = compare_step(qc, runs, amplitude)
+    report = {k: v for k, v in result.items() if not isinstance(v, np.ndarray)}
+    report.update({"model_file": str(model), "amplitude": amplitude})
+    if out is not None:
+        out = Path(out)
+        _csv(out / "step_comparison.csv",
+             ["time_s", "measured_mean_m", "measured_std_m", "model_m"],
+             [result["time"], result["measured_mean"], result["measured_std"],
+              result["model_response"]])
+        plot_step_comparison(result, out / "step_comparison.png")
+        write_json(out / "compare.json", report)
+    return report
