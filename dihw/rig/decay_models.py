@@ -16,6 +16,9 @@ amplitude too, which is why a zero offset does not bias the fit.
 
 from __future__ import annotations
 
+import math
+from functools import cache
+
 import numpy as np
 
 __all__ = ["MODELS", "amplitudes", "delta_from_q", "pendulum_amplitudes", "zeta_from_delta"]
@@ -100,20 +103,33 @@ def pendulum_amplitudes(n: np.ndarray, a0: np.ndarray, zeta: float, e: float) ->
     a0 = np.broadcast_to(np.asarray(a0, dtype=float), n.shape)
     out = np.empty(n.shape)
     n_max = int(n.max()) if n.size else 0
-    starts = np.unique(a0)
-    table = {}
-    for start in starts:
+    grid, work = _work_table()
+    for start in np.unique(a0):
         seq = np.empty(n_max + 1)
         seq[0] = a = min(float(start), 3.1)
         for i in range(1, n_max + 1):
-            nxt = a
-            for _ in range(4):
-                c = np.cos(a) + e * (a + nxt) + 2.0 * zeta * _viscous_work(0.5 * (a + nxt))
-                nxt = float(np.arccos(np.clip(c, -1.0, 1.0)))
+            nxt, cos_a = a, math.cos(a)
+            for _ in range(30):  # contraction: the loss terms are small against cos A
+                mean = 0.5 * (a + nxt)
+                g = 0.5 * math.pi * mean * mean * float(np.interp(mean, grid, work))
+                c = cos_a + e * (a + nxt) + 2.0 * zeta * g
+                new = math.acos(min(max(c, -1.0), 1.0))
+                done = abs(new - nxt) < 1e-12
+                nxt = new
+                if done:
+                    break
             a = nxt if c < 1.0 else 0.0
             seq[i] = a
-        table[start] = seq
-    for start, seq in table.items():
         sel = a0 == start
         out[sel] = seq[n[sel]]
     return out
+
+
+@cache
+def _work_table() -> tuple[np.ndarray, np.ndarray]:
+    """G(A) / (pi A² / 2) tabulated: smooth (1 + A²/16 + ...), so linear interpolation is
+    accurate to ~1e-8 at every amplitude."""
+    grid = np.linspace(0.0, 3.1, 6201)
+    ratio = np.ones_like(grid)
+    ratio[1:] = _viscous_work(grid[1:]) / (0.5 * np.pi * grid[1:] ** 2)
+    return grid, ratio

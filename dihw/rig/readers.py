@@ -254,6 +254,11 @@ def read_table(
     for name in header:
         stem, unit = _split_suffix(name)
         role = _role_of(stem)
+        if role is None and unit is None and "_" in name:
+            # "x_blorp": a role word with a suffix that is not a known unit; let pint judge it
+            head, tail = name.rsplit("_", 1)
+            if _role_of(head) is not None:
+                role, unit = _role_of(head), tail
         if role is not None and role not in spec:
             spec[role] = {"name": name, "unit": unit}
     for role, entry in dict(side.get("columns", {})).items():

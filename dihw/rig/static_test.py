@@ -166,8 +166,8 @@ def _huber_once(f: np.ndarray, x: np.ndarray, sigma: float | None = None
         _solve(lad)
         res0 = (xc / xs - a.value - s.value * fn) * xs
         sigma = _MAD_TO_SIGMA * float(np.median(np.abs(res0 - np.median(res0))))
-        if sigma <= 1e-12 * xs:  # nearly exact line through most points
-            sigma = max(float(np.std(res0)), 1e-12 * xs, 1e-300)
+        # an (almost) exact line through most points: a floor keeps the problem well scaled
+        sigma = max(sigma, 1e-6 * xs)
     xn = xc / sigma
     huber = cp.Problem(cp.Minimize(cp.sum(cp.huber(xn - a - s * fn, _HUBER_M))))
     _solve(huber)
@@ -214,6 +214,8 @@ def fit_stiffness(force: Sequence[float], displacement: Sequence[float], *, robu
     require_points(f.size, 3, "load points", name)
     if np.ptp(f) <= 0:
         raise InputError(f"{name}: force", float(f[0]), "all loads are equal; vary the load")
+    if np.ptp(x) == 0:
+        raise InputError(f"{name}: displacement", float(x[0]), "does not change with load")
     weights = np.ones_like(f)
     outliers: tuple[int, ...] = ()
     if robust:
