@@ -158,18 +158,19 @@ def step_metrics(t: np.ndarray, y: np.ndarray, *, initial: float = 0.0,
 
 
 def align_and_average(runs: Sequence[tuple[np.ndarray, np.ndarray]], *,
-                      pre_fraction: float = 0.05) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Average repeated step runs aligned at their 50 % crossing.
+                      pre_fraction: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Average repeated step runs aligned where they first reach half their peak.
 
-    Each run's baseline (mean of its first ``pre_fraction`` of samples, which
-    must be before the step) is removed; runs are shifted so their 50 %
-    crossings coincide at ``t = 0``, interpolated onto a common grid (the
+    Each run's baseline (mean of the samples before the response first leaves
+    its initial level, the median of the first ``pre_fraction / 5`` of the
+    record, by 2 % of its peak) is removed; runs are shifted so their crossings
+    of half their largest excursion coincide at ``t = 0``, interpolated onto a common grid (the
     overlap of all runs, at the median sample interval) and averaged.
 
     Returns
     -------
     t, mean, std : ndarray
-        Common time axis (s, 0 at the 50 % crossing), mean and standard
+        Common time axis (s, 0 at the half-peak crossing), mean and standard
         deviation across runs (m, baseline removed).
     """
     require_points(len(runs), 1, "runs", "step comparison")
@@ -179,10 +180,19 @@ def align_and_average(runs: Sequence[tuple[np.ndarray, np.ndarray]], *,
         y = np.asarray(y, dtype=float)
         require_points(t.size, 20, "samples", f"run {i}")
         check_timestamps(t, f"run {i}")
-        n0 = max(int(pre_fraction * t.size), 2)
+        # baseline: the samples before the response leaves the initial level by 2 % of its peak
+        first = float(np.median(y[:max(5, int(pre_fraction * t.size) // 5)]))
+        dy = y - first
+        top = dy[np.argmax(np.abs(dy))]
+        n0 = int(np.flatnonzero(dy / top >= 0.02)[0])
+        if n0 < 3:
+            raise InputError(f"run {i}", float(t[0]), "has fewer than 3 samples before the step;"
+                             " record from before the input")
         y0 = y - float(np.mean(y[:n0]))
-        final = float(np.mean(y0[-max(t.size // 10, 1):]))
-        t50 = _crossing(t, y0 / final, 0.5)
+        # half the first peak: unlike a final value taken from the record's end, it does not
+        # depend on where each run's record stops relative to the residual oscillation
+        top = y0[np.argmax(np.abs(y0))]
+        t50 = _crossing(t, y0 / top, 0.5)
         shifted.append((t - t50, y0))
     lo = max(s[0][0] for s in shifted)
     hi = min(s[0][-1] for s in shifted)
@@ -198,7 +208,9 @@ def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
     """Measured (averaged) against simulated step response of the identified rig model.
 
     The averaged measurement is placed on the model's time axis by matching
-    the 50 % crossings, so the step is at ``t = 0`` for both.
+    the crossings of half the peak, so the step is at ``t = 0`` for both; the model is
+    sampled at the measurement's times and both sets of metrics use the same
+    definitions (final value = mean of the last 10 % of the record).
 
     Returns
     -------
@@ -212,13 +224,15 @@ def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
     t_avg, y_avg, y_std = align_and_average(runs)
     t_dense = np.linspace(0.0, 10.0 * (t_avg[-1] - t_avg[0]) + 1.0, 20001)
     y_dense = step_response(qc, t_dense, amplitude)
-    t50_model = _crossing(t_dense, y_dense / amplitude, 0.5)
+    t50_model = _crossing(t_dense, y_dense / y_dense[np.argmax(np.abs(y_dense))], 0.5)
     t_meas = t_avg + t50_model
     keep = t_meas >= 0
     t_meas, y_meas, y_std = t_meas[keep], y_avg[keep], y_std[keep]
     y_model = step_response(qc, t_meas, amplitude)
     m_meas = step_metrics(t_meas, y_meas)
-    m_model = step_metrics(t_meas, y_model, final=amplitude)
+    # the same definitions on the same time grid for both (final value = mean of the last
+    # 10 %), so a short record biases measurement and model alike
+    m_model = step_metrics(t_meas, y_model)
     diff = {key: 100.0 * (getattr(m_meas, key) - getattr(m_model, key)) / getattr(m_model, key)
             for key in ("rise_time", "peak_value", "first_overshoot", "percent_overshoot",
                         "settling_time")}
