@@ -100,7 +100,8 @@ def stiffness(files, mass_column, force_column, displacement_column, method, col
                               out=out)
     s = report["summary"]
     lines = [f"{Path(x['name']).name}: k = {x['k']:.6g} ± {x['k_std']:.3g} N/m, R² = "
-             f"{x['r2']:.4f}, distrusted rows {x['outliers']}" for x in report["sets"]]
+             f"{x['r2']:.4f}, outliers (point index in set) {x['outliers']}"
+             for x in report["sets"]]
     std = s["k_std_between_sets"]
     std_text = f"{std:.3g}" if std is not None else "n/a (one set)"
     lines.append(f"mean k = {s['k_mean']:.6g} N/m, std {std_text}, 95 % "

@@ -1,0 +1,51 @@
+"""Rig identification: turn measured rig files into parameters with uncertainties.
+
+- :mod:`dihw.rig.readers` — CSV/TSV/Excel tables and one-column logs, sidecar unit maps, validation
+- :mod:`dihw.rig.static_test` — stiffness from static load tests (OLS and Huber), set statistics
+- :mod:`dihw.rig.peaks`, :mod:`dihw.rig.free_decay` — robust extremes, viscous + Coulomb decay
+- :mod:`dihw.rig.spindown` — flywheel spin-down: cleaning, coast fit, eddy-model comparison
+- :mod:`dihw.rig.quarter_car` — 2-DOF rig model, step metrics, run averaging, scaling
+- :mod:`dihw.rig.simulator` — synthetic test files with known truth
+- :mod:`dihw.rig.reports` — the file-level analyses behind ``dihw rig``
+"""
+
+from dihw.rig.free_decay import DecayResult, analyse_decay, analyse_record
+from dihw.rig.quarter_car import (
+    QuarterCar,
+    compare_step,
+    load_quarter_car,
+    scale_quarter_car,
+    step_metrics,
+    step_response,
+)
+from dihw.rig.readers import Record, read_log, read_record, read_table
+from dihw.rig.reports import compare_report, decay_report, spindown_report, stiffness_report
+from dihw.rig.spindown import EddyCurve, analyse_speed_samples, analyse_timestamps, compare_eddy
+from dihw.rig.static_test import StiffnessFit, fit_stiffness, summarise_stiffness
+
+__all__ = [
+    "DecayResult",
+    "EddyCurve",
+    "QuarterCar",
+    "Record",
+    "StiffnessFit",
+    "analyse_decay",
+    "analyse_record",
+    "analyse_speed_samples",
+    "analyse_timestamps",
+    "compare_eddy",
+    "compare_report",
+    "compare_step",
+    "decay_report",
+    "fit_stiffness",
+    "load_quarter_car",
+    "read_log",
+    "read_record",
+    "read_table",
+    "scale_quarter_car",
+    "spindown_report",
+    "step_metrics",
+    "step_response",
+    "stiffness_report",
+    "summarise_stiffness",
+]

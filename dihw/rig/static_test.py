@@ -5,8 +5,12 @@ known (``m g``) and the displacement is the measured, noisy quantity, so the
 fit is displacement on force, ``x = x0 + F / k``; the stiffness is the
 reciprocal of the slope. A robust fit minimises the Huber loss (quadratic for
 small residuals, linear for large ones) with cvxpy; the residual scale comes
-from the median absolute deviation of a least-absolute-deviation fit, and
-points beyond the Huber threshold are reported as distrusted.
+from the median absolute deviation of a least-absolute-deviation fit. Points
+beyond 3 robust sigmas whose externally studentised residual (against the
+ordinary fit of the other points) exceeds the Bonferroni 1 % Student-t
+limit (at least 4) are outliers: flagged, given
+weight 0, and the Huber fit is redone without them at the same scale; points
+between 1.345 and 3 sigmas keep a reduced Huber weight.
 """
 
 from __future__ import annotations
@@ -35,6 +39,8 @@ STANDARD_GRAVITY = 9.80665
 _HUBER_M = 1.345
 # residuals beyond this many robust sigmas are outliers: rejected, then the fit is redone
 _REJECT = 3.0
+# ... and only if their studentised residual against the line through the others exceeds this
+_CONFIRM = 4.0
 # MAD -> standard deviation for Gaussian noise
 _MAD_TO_SIGMA = 1.4826
 
@@ -135,7 +141,7 @@ def _huber_line(f: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     Returns the final weights (0 for rejected points) and the rejected mask.
     """
     weights, r, sigma = _huber_once(f, x)
-    rejected = r > _REJECT
+    rejected = _confirmed(f, x, r > _REJECT)
     if rejected.any() and (~rejected).sum() >= 3:
         keep = ~rejected
         # same residual scale as the first pass: rejecting points must not shrink the threshold
@@ -145,6 +151,35 @@ def _huber_line(f: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     else:
         rejected = np.zeros_like(rejected)
     return weights, rejected
+
+
+def _confirmed(f: np.ndarray, x: np.ndarray, candidates: np.ndarray) -> np.ndarray:
+    """Keep a candidate outlier only if the line through the other points cannot explain it.
+
+    The MAD scale of a handful of points is itself uncertain, so each candidate is checked
+    against the ordinary fit of the non-candidates: its prediction residual must exceed the
+    Bonferroni 1 % two-sided Student-t limit (at least ``_CONFIRM``) in prediction standard
+    errors (externally studentised residual).
+    """
+    keep = ~candidates
+    if not candidates.any() or keep.sum() < 4:
+        return candidates
+    design = np.column_stack([np.ones(keep.sum()), f[keep]])
+    coef, *_ = np.linalg.lstsq(design, x[keep], rcond=None)
+    res = x[keep] - design @ coef
+    s2 = float(np.sum(res**2) / (keep.sum() - 2))
+    inv = np.linalg.inv(design.T @ design)
+    from scipy import stats
+
+    # Bonferroni over the n points at 1 % (never below _CONFIRM)
+    dof = int(keep.sum()) - 2
+    limit = max(_CONFIRM, float(stats.t.ppf(1.0 - 0.005 / f.size, dof)))
+    out = candidates.copy()
+    for i in np.flatnonzero(candidates):
+        row = np.array([1.0, f[i]])
+        se = np.sqrt(s2 * (1.0 + row @ inv @ row))
+        out[i] = abs(x[i] - row @ coef) > limit * se if se > 0 else True
+    return out
 
 
 def _huber_once(f: np.ndarray, x: np.ndarray, sigma: float | None = None
@@ -165,7 +200,10 @@ def _huber_once(f: np.ndarray, x: np.ndarray, sigma: float | None = None
         lad = cp.Problem(cp.Minimize(cp.sum(cp.abs(xc / xs - a - s * fn))))
         _solve(lad)
         res0 = (xc / xs - a.value - s.value * fn) * xs
-        sigma = _MAD_TO_SIGMA * float(np.median(np.abs(res0 - np.median(res0))))
+        # a least-absolute-deviation line passes exactly through two points; leaving those two
+        # zero residuals out keeps the MAD from underestimating the scale of small sets
+        spread = np.sort(np.abs(res0 - np.median(res0)))[2:]
+        sigma = _MAD_TO_SIGMA * float(np.median(spread))
         # an (almost) exact line through most points: a floor keeps the problem well scaled
         sigma = max(sigma, 1e-6 * xs)
     xn = xc / sigma
