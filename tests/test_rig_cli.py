@@ -127,3 +127,27 @@ def test_cli_wrong_inertia_units_exit_2(tmp_path, capsys):
     f.write_text("time_s\n" + "\n".join(str(i) for i in range(20)))
     assert main(["rig", "spindown", str(f), "--inertia", "3 kg"]) == 2
     assert "expected a inertia" in capsys.readouterr().err
+
+
+def test_real_pendulum_with_the_rigdata_sidecar(real_data, capsys, repo_root):
+    files = [str(real_data / f"pendulum-free-swing/pendulum_free_swing_data_0{i}.txt")
+             for i in (1, 2, 3)]
+    assert main(["rig", "decay", *files, "--sidecar",
+                 str(repo_root / "rigdata" / "real_pendulum.toml"), "--large-angle",
+                 "--json"]) == 0
+    out = _json(capsys)
+    assert [r["model"] for r in out["records"]] == ["combined"] * 3
+
+
+def test_rigdata_examples_are_reproducible_and_labelled(tmp_path, repo_root):
+    """The README command regenerates the committed synthetic file byte for byte."""
+    assert main(["rig", "simulate", "decay", str(tmp_path / "decay_friction.csv"), "--seed", "2",
+                 "--set", "sample_rate=100", "--set", "duration=5", "--set", "damping=0.2",
+                 "--set", "friction=0.6", "--set", "noise=5e-5", "--set", "quantum=2e-5",
+                 "--set", "offset=0.002", "--set", "outliers=2"]) == 0
+    committed = repo_root / "rigdata" / "decay_friction.csv"
+    assert (tmp_path / "decay_friction.csv").read_bytes() == committed.read_bytes()
+    for side in (repo_root / "rigdata").rglob("*.toml"):
+        if side.name == "real_pendulum.toml":
+            continue
+        assert tomllib.loads(side.read_text())["meta"]["synthetic"] is True, side
