@@ -151,3 +151,30 @@ def test_rigdata_examples_are_reproducible_and_labelled(tmp_path, repo_root):
         if side.name == "real_pendulum.toml":
             continue
         assert tomllib.loads(side.read_text())["meta"]["synthetic"] is True, side
+
+
+def test_decay_too_few_peaks_exit_2(tmp_path, capsys):
+    import numpy as np
+
+    t = np.linspace(0, 2, 400)
+    y = 10 * np.exp(-3 * t) * np.cos(2 * np.pi * 1.6 * t)
+    f = tmp_path / "short.csv"
+    f.write_text("time_s,x_mm\n" + "\n".join(f"{a},{b}" for a, b in zip(t, y, strict=True)))
+    assert main(["rig", "decay", str(f)]) == 2
+    assert "usable peaks and troughs" in capsys.readouterr().err
+
+
+def test_spindown_from_speed_samples_in_rpm(tmp_path, capsys):
+    import numpy as np
+
+    from dihw.rig.spindown import coast_speed
+
+    t = np.linspace(0, 25, 400)
+    w = np.where(t < 2.0, 35 * t, coast_speed(t - 2.0, 70.0, 8e-5, 1e-3, 7.5e-4))
+    f = tmp_path / "speed.csv"
+    f.write_text("time_s,speed_rpm\n" + "\n".join(
+        f"{a:.6f},{b * 60 / (2 * np.pi):.6f}" for a, b in zip(t, w, strict=True)))
+    assert main(["rig", "spindown", str(f), "--inertia", "7.5e-4", "--json"]) == 0
+    out = _json(capsys)
+    assert out["c_base"] == pytest.approx(8e-5, rel=0.01)
+    assert out["coulomb_torque"] == pytest.approx(1e-3, rel=0.01)
