@@ -128,3 +128,9 @@ def test_bad_quarter_car_inputs(tmp_path):
         load_quarter_car(bad)
     with pytest.raises(InputError, match=r"scale factor = 0"):
         scale_quarter_car(QuarterCar(m_s=1, m_u=1, k=1, c=1, k_t=1), 0)
+
+
+def test_unsettled_record_has_no_settling_time(rig):
+    t = np.linspace(0, 1.0, 1001)  # the rig rings for ~5 s
+    m = step_metrics(t, step_response(rig, t, 0.0185), final=0.0185)
+    assert m.settling_time is None

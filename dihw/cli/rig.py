@@ -187,9 +187,12 @@ def compare(runs, model, amplitude, column, unit, sidecar, out, as_json) -> None
     report = compare_report(runs, model, amplitude=_quantity(amplitude, "length", "--amplitude"),
                             reader=_reader(column, unit, sidecar), out=out)
     lines = [f"{'metric':<18}{'measured':>12}{'model':>12}{'diff %':>9}"]
+    def cell(v, fmt):
+        return format(v, fmt) if v is not None else "n/a".rjust(int(fmt[1:].split(".")[0]))
+
     for key, diff in report["difference_pct"].items():
-        lines.append(f"{key:<18}{report['measured'][key]:>12.5g}{report['model'][key]:>12.5g}"
-                     f"{diff:>9.2f}")
+        lines.append(f"{key:<18}{cell(report['measured'][key], '>12.5g')}"
+                     f"{cell(report['model'][key], '>12.5g')}{cell(diff, '>9.2f')}")
     _emit(report, as_json, lines)
 
 

@@ -376,7 +376,17 @@ def summarise_decays(results: list[DecayResult]) -> dict:
 
 
 def plot_decay(result: DecayResult, time: np.ndarray, value: np.ndarray, path) -> None:
-    """Plot the record, its extremes and the selected model's envelope to a PNG."""
+    """Plot the record, its extremes and the selected model's envelope to a PNG.
+
+    Parameters
+    ----------
+    result : DecayResult
+        The analysis of the record.
+    time, value : ndarray
+        The record (s; m or rad).
+    path : path-like
+        PNG to write.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

@@ -119,5 +119,14 @@ def free_response(osc: Oscillator, t: np.ndarray, events: Sequence[tuple[float, 
 
 
 def state_at(osc: Oscillator, t: float, events: Sequence[tuple[float, float, float]]) -> float:
-    """Displacement at one time (convenience for kicks that keep the position)."""
+    """Displacement (m) at one time ``t`` (s) of the motion started by ``events``.
+
+    Parameters
+    ----------
+    osc : Oscillator
+    t : float
+        Time in s.
+    events : sequence of (time, x, v)
+        As for :func:`free_response`; used to start a kick from the current position.
+    """
     return float(free_response(osc, np.array([t]), events)[0])

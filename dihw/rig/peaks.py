@@ -253,11 +253,11 @@ def find_extremes(time: np.ndarray, value: np.ndarray, *, where: str = "record",
         values.append(vp)
         signs.append(sign)
     times_a, values_a, signs_a = np.array(times), np.array(values), np.array(signs, dtype=int)
-    segment = _segments(values_a, times_a, jump)
+    segment = _segments(values_a, times_a, jump, 6.0 * noise)
     return Extremes(times_a, values_a, signs_a, segment, period, noise, dropped)
 
 
-def _segments(values: np.ndarray, times: np.ndarray, jump: float) -> np.ndarray:
+def _segments(values: np.ndarray, times: np.ndarray, jump: float, floor: float) -> np.ndarray:
     seg = np.zeros(values.size, dtype=int)
     if values.size < 3:
         return seg
@@ -267,7 +267,9 @@ def _segments(values: np.ndarray, times: np.ndarray, jump: float) -> np.ndarray:
     typical = np.median(gaps)
     current = 0
     for i in range(1, half_pp.size):
-        if half_pp[i] > (1.0 + jump) * half_pp[i - 1] or gaps[i] > 1.7 * typical:
+        # growth beyond both the fraction and the noise floor: energy was put in
+        grew = half_pp[i] - half_pp[i - 1] > max(jump * half_pp[i - 1], floor)
+        if grew or gaps[i] > 1.7 * typical:
             current += 1
         seg[i + 1] = current
     return seg

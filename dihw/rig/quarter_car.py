@@ -92,13 +92,17 @@ def step_response(qc: QuarterCar, t: np.ndarray, amplitude: float) -> np.ndarray
 
 @dataclass(frozen=True)
 class StepMetrics:
-    """Step-response figures (s and m): ``percent_overshoot`` is in % of the step size."""
+    """Step-response figures (s and m): ``percent_overshoot`` is in % of the step size.
+
+    ``settling_time`` (into the band around the final value) is None when the
+    record ends before the response has settled.
+    """
 
     rise_time: float
     peak_value: float
     first_overshoot: float
     percent_overshoot: float
-    settling_time: float
+    settling_time: float | None
     final_value: float
 
     def to_dict(self) -> dict:
@@ -151,8 +155,12 @@ def step_metrics(t: np.ndarray, y: np.ndarray, *, initial: float = 0.0,
         ip = int(np.argmax(yn))
     peak = float(y[ip])
     outside = np.flatnonzero(np.abs(yn - 1.0) > band)
-    settle = float(t[outside[-1] + 1]) if outside.size and outside[-1] + 1 < t.size else (
-        float(t[-1]) if outside.size else float(t[0]))
+    if outside.size == 0:
+        settle: float | None = float(t[0])
+    elif outside[-1] + 1 < t.size:
+        settle = float(t[outside[-1] + 1])
+    else:  # still outside the band at the end of the record: not settled, no number
+        settle = None
     return StepMetrics(float(rise), peak, float(peak - final),
                        float(100.0 * (peak - final) / size), settle, float(final))
 
@@ -216,8 +224,10 @@ def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
     -------
     dict
         ``measured`` and ``model`` metrics, ``difference_pct`` (100 (measured -
-        model) / model per metric) and the arrays ``time``, ``measured_mean``,
-        ``measured_std``, ``model_response`` for plotting.
+        model) / model per metric; None where a value is undefined, such as the
+        settling time of a record that ends before settling) and the arrays
+        ``time``, ``measured_mean``, ``measured_std``, ``model_response`` for
+        plotting.
     """
     if not amplitude or not np.isfinite(amplitude):
         raise InputError("step amplitude", amplitude, "must be a non-zero finite length")
@@ -233,9 +243,11 @@ def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
     # the same definitions on the same time grid for both (final value = mean of the last
     # 10 %), so a short record biases measurement and model alike
     m_model = step_metrics(t_meas, y_model)
-    diff = {key: 100.0 * (getattr(m_meas, key) - getattr(m_model, key)) / getattr(m_model, key)
-            for key in ("rise_time", "peak_value", "first_overshoot", "percent_overshoot",
-                        "settling_time")}
+    diff = {}
+    for key in ("rise_time", "peak_value", "first_overshoot", "percent_overshoot",
+                "settling_time"):
+        a, b = getattr(m_meas, key), getattr(m_model, key)
+        diff[key] = 100.0 * (a - b) / b if a is not None and b not in (None, 0.0) else None
     return {"measured": m_meas.to_dict(), "model": m_model.to_dict(), "difference_pct": diff,
             "n_runs": len(runs), "time": t_meas, "measured_mean": y_meas,
             "measured_std": y_std, "model_response": y_model}

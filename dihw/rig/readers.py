@@ -427,7 +427,19 @@ def _is_log(path: Path) -> bool:
 
 
 def check_timestamps(time: np.ndarray, path: str, field_name: str = "time") -> None:
-    """Raise DataFileError at the first duplicated or decreasing timestamp (row is 1-based)."""
+    """Raise DataFileError at the first duplicated or decreasing timestamp.
+
+    Parameters
+    ----------
+    time : ndarray
+        Timestamps in s.
+    path : str
+        File (or record) name for the message.
+    field_name : str
+        Column name for the message.
+
+    The row in the message counts the first sample as row 1.
+    """
     step = np.diff(np.asarray(time, dtype=float))
     bad = np.flatnonzero(step <= 0)
     if bad.size:

@@ -37,6 +37,18 @@ __all__ = [
 _NOTE = "SYNTHETIC data written by the dihw rig simulator (not a measurement)."
 
 
+def _non_negative(**values: float) -> None:
+    for name, v in values.items():
+        if not v >= 0:
+            raise InputError(name, v, "must not be negative")
+
+
+def _positive(**values: float) -> None:
+    for name, v in values.items():
+        if not v > 0:
+            raise InputError(name, v, "must be positive")
+
+
 def _meta(kind: str, seed: int) -> dict:
     return {"synthetic": True, "generator": f"dihw rig simulate {kind}", "seed": int(seed),
             "note": _NOTE}
@@ -104,6 +116,8 @@ def simulate_decay(path: str | os.PathLike[str], *, mass: float = 2.0, stiffness
         Seed of the random generator.
     """
     path = Path(path)
+    _non_negative(noise=noise, quantum=quantum, jitter=jitter, hold=hold, outliers=outliers)
+    _positive(duration=duration, sample_rate=sample_rate)
     rng = np.random.default_rng(seed)
     osc = Oscillator(mass, stiffness, damping, friction)
     n = round((duration + hold) * sample_rate) + 1
@@ -147,6 +161,8 @@ def simulate_static(path: str | os.PathLike[str], *, stiffness: float = 563.71,
     about 10 noise standard deviations (at least 1 mm).
     """
     path = Path(path)
+    _non_negative(noise=noise, quantum=quantum, outliers=outliers, set_spread=set_spread)
+    _positive(stiffness=stiffness, sets=sets)
     rng = np.random.default_rng(seed)
     m = np.asarray(masses, dtype=float)
     if m.size < 1:
@@ -205,6 +221,14 @@ def simulate_spindown(path: str | os.PathLike[str], *, inertia: float = 7.5e-4,
     from scipy.integrate import solve_ivp
 
     path = Path(path)
+    _positive(inertia=inertia, drive_mass=drive_mass, spool_radius=spool_radius,
+              thread_length=thread_length)
+    _non_negative(c_base=c_base, coulomb_torque=coulomb_torque, jitter=jitter,
+                  eddy_peak_torque=eddy_peak_torque, double_triggers=double_triggers,
+                  missed_triggers=missed_triggers)
+    if drive_mass * STANDARD_GRAVITY * spool_radius <= coulomb_torque:
+        raise InputError("drive_mass", drive_mass, "its torque m g r does not overcome the"
+                         " Coulomb torque: the flywheel would not start")
     rng = np.random.default_rng(seed)
     g = STANDARD_GRAVITY
 
@@ -290,6 +314,9 @@ def simulate_step_runs(folder: str | os.PathLike[str], qc: QuarterCar, *,
     (e.g. ``{"c": 1.2}``), so model and rig can be made to differ on purpose.
     """
     folder = Path(folder)
+    _positive(runs=runs, duration=duration, sample_rate=sample_rate)
+    _non_negative(pre=pre, noise=noise, quantum=quantum, delay_spread=delay_spread,
+                  offset_spread=offset_spread)
     rng = np.random.default_rng(seed)
     factors = dict(model_error or {})
     for key in factors:

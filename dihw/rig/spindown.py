@@ -265,7 +265,24 @@ def analyse_timestamps(times: np.ndarray, inertia: float, *, source: str = "time
 
 def analyse_speed_samples(time: np.ndarray, speed: np.ndarray, inertia: float, *,
                           source: str = "speed") -> SpindownResult:
-    """Spin-down from speed samples (rad/s): Hampel-filtered spikes, then a fit of the speed."""
+    """Spin-down from speed samples: spikes removed by a moving median, then an exact coast fit.
+
+    Parameters
+    ----------
+    time : ndarray
+        Sample times in s.
+    speed : ndarray
+        Flywheel speed in rad/s.
+    inertia : float
+        Flywheel inertia J in kg·m².
+    source : str
+        Name for messages and results.
+
+    Returns
+    -------
+    SpindownResult
+        ``cleaning`` counts the replaced spikes.
+    """
     from scipy.ndimage import median_filter
     from scipy.optimize import least_squares
 
