@@ -186,3 +186,15 @@ def test_pendulum_large_angle_correction_matters(real_data):
     corrected = analyse_record(rec, large_angle=True)
     # swings to ~125 degrees lengthen the period by >10 %: uncorrected f_d is well below f_n
     assert plain.f_d < 0.92 * corrected.f_n
+
+
+def test_bootstrap_errors_agree_with_covariance_and_are_seeded(tmp_path):
+    p = simulate_decay(tmp_path / "b.csv", noise=2e-4, seed=12)
+    rec = read_record(p)
+    cov = analyse_record(rec)
+    boot = analyse_record(rec, bootstrap=40, seed=1)
+    again = analyse_record(rec, bootstrap=40, seed=1)
+    assert boot.bootstrap["replicates"] == 40
+    assert boot.zeta_std == again.zeta_std
+    assert 0.5 < boot.zeta_std / cov.zeta_std < 2.0
+    assert boot.bootstrap["model_share"]["viscous"] > 0.5

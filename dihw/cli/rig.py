@@ -120,9 +120,11 @@ def stiffness(files, mass_column, force_column, displacement_column, method, col
               help="What a one-column log holds.")
 @click.option("--sample-rate", default=None, help="Sampling rate of a one-column log (Hz).")
 @click.option("--log-unit", default=None, help="Unit of a one-column log's values (mm, deg).")
+@click.option("--bootstrap", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Residual-bootstrap replicates for zeta and friction errors (0: covariance).")
 @_with_reader_options
 def decay(files, mass, stiffness, amplitude, large_angle, quantity, sample_rate, log_unit,
-          column, unit, sidecar, out, as_json) -> None:
+          bootstrap, column, unit, sidecar, out, as_json) -> None:
     """Damping ratio, Coulomb friction and frequency from free-decay records."""
     from dihw.rig.reports import decay_report
 
@@ -134,7 +136,7 @@ def decay(files, mass, stiffness, amplitude, large_angle, quantity, sample_rate,
     k = _quantity(stiffness, "stiffness", "--stiffness")
     amp = _quantity(amplitude, "length" if not large_angle else "angle", "--amplitude")
     report = decay_report(files, mass=m, stiffness=k, amplitude=amp, large_angle=large_angle,
-                          reader=reader, out=out)
+                          bootstrap=bootstrap, reader=reader, out=out)
     lines = []
     for r in report["records"]:
         c = f", c = {r['c']:.4g} N·s/m" if r["c"] is not None else ""

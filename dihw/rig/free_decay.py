@@ -11,7 +11,10 @@ are compared by the corrected Akaike information criterion (AICc, Gaussian
 residuals): the model with the lowest AICc wins, except that the 2-parameter
 models are preferred unless the combined model is lower by more than 2.
 Parameter uncertainties are the fit covariance ``s² (JᵀJ)⁻¹``, propagated to
-derived values to first order.
+derived values to first order; a mechanism the selected model leaves out
+(the Coulomb offset of a viscous decay, the viscous zeta of a Coulomb decay)
+is reported as 0 with the combined fit's standard error. An optional residual
+bootstrap repeats fitting and model choice instead.
 
 The plain logarithmic decrement (ln of the half peak-to-peak amplitude
 against half-cycle number) is reported as well: it is what a spreadsheet
@@ -51,6 +54,7 @@ class ModelFit:
     rss: float
     aicc: float
     r2: float
+    residuals: np.ndarray = field(repr=False, default_factory=lambda: np.array([]))
 
     def value(self, key: str, default: float) -> tuple[float, float]:
         """(value, standard error) of parameter ``key``; ``default`` with error 0 if absent."""
@@ -96,6 +100,7 @@ class DecayResult:
     statement: str
     extremes: Extremes
     fits: dict = field(repr=False, default_factory=dict)
+    bootstrap: dict | None = None
 
     @property
     def viscous(self) -> bool:
@@ -114,6 +119,7 @@ class DecayResult:
             "c": self.c, "c_std": self.c_std, "coulomb_force": self.coulomb_force,
             "coulomb_force_std": self.coulomb_force_std, "equivalent": self.equivalent,
             "log_decrement": self.log_decrement, "aicc": self.aicc,
+            "bootstrap": self.bootstrap,
             "n_extremes": int(self.extremes.times.size),
             "n_segments": int(np.unique(self.extremes.segment).size),
             "dropped": self.extremes.dropped, "statement": self.statement,
@@ -189,7 +195,7 @@ def _fit_model(name: str, ex: Extremes, use_drift: bool, large_angle: bool = Fal
     a_meas = s * (y - o - d * (t - tm))
     ss = float(np.sum((a_meas - a_meas.mean()) ** 2))
     r2 = 1.0 - rss / ss if ss > 0 else 1.0
-    return ModelFit(name, sol.x, cov, tuple(names), rss, float(aicc), r2)
+    return ModelFit(name, sol.x, cov, tuple(names), rss, float(aicc), r2, res)
 
 
 def _select(fits: dict[str, ModelFit]) -> str:
@@ -243,7 +249,7 @@ def _half_periods(ex: Extremes, offset: float, large_angle: bool) -> np.ndarray:
 def analyse_decay(time: np.ndarray, value: np.ndarray, *, mass: float | None = None,
                   stiffness: float | None = None, amplitude: float | None = None,
                   large_angle: bool = False, drift: bool | None = None,
-                  source: str = "record") -> DecayResult:
+                  bootstrap: int = 0, seed: int = 0, source: str = "record") -> DecayResult:
     """Identify viscous and Coulomb damping and the frequency of a free decay.
 
     Parameters
@@ -265,6 +271,12 @@ def analyse_decay(time: np.ndarray, value: np.ndarray, *, mass: float | None = N
         (values are angles in rad) so that ``f_n`` is the small-swing value.
     drift : bool, optional
         Fit a linear drift of the zero; default when there are >= 10 extremes.
+    bootstrap : int
+        Number of residual-bootstrap replicates for the standard errors of
+        ``zeta`` and the Coulomb offset (0: fit covariance only). The
+        bootstrap repeats the model choice, so its spread includes it.
+    seed : int
+        Seed of the bootstrap's random generator.
     source : str
         Name used in messages and results.
 
@@ -290,18 +302,20 @@ def analyse_decay(time: np.ndarray, value: np.ndarray, *, mass: float | None = N
     fits = {name: _fit_model(name, ex, use_drift, large_angle) for name in MODELS}
     model = _select(fits)
     best = fits[model]
-    e, e_std = best.value("e", 0.0)
     offset, _ = best.value("offset", 0.0)
     drift_v, _ = best.value("drift", 0.0)
-    if large_angle:
-        zeta, zeta_std = best.value("zeta", 0.0)
-    else:
-        q, q_std = best.value("q", 1.0)
-        delta = delta_from_q(q)
-        zeta = zeta_from_delta(delta)
-        # chain rule: d delta/dq = -2/q; d zeta/d delta = 4 pi² / (4 pi² + delta²)^1.5
-        dz = 4 * np.pi**2 / (4 * np.pi**2 + delta**2) ** 1.5 * 2.0 / q
-        zeta_std = float(dz * q_std)
+    e, e_std = best.value("e", 0.0)
+    zeta, zeta_std = _zeta_of(best, large_angle)
+    # a mechanism the selected model leaves out is "0", not "exactly 0": its error is the
+    # combined fit's, which says how large it could be
+    if model == "viscous":
+        e_std = fits["combined"].value("e", 0.0)[1]
+    if model == "coulomb":
+        zeta_std = _zeta_of(fits["combined"], large_angle)[1]
+    boot = None
+    if bootstrap:
+        boot = _bootstrap(ex, fits[model], use_drift, large_angle, int(bootstrap), seed)
+        zeta_std, e_std = boot["zeta_std"], boot["coulomb_e_std"]
     half = _half_periods(ex, offset, large_angle)
     # median: one disturbed half-cycle must not move the frequency; its standard error is
     # about 1.25 times that of the mean for Gaussian scatter
@@ -333,7 +347,45 @@ def analyse_decay(time: np.ndarray, value: np.ndarray, *, mass: float | None = N
     return DecayResult(source, model, zeta, zeta_std, f_d, f_d_std, float(f_n), float(f_n_std),
                        best.r2, e, e_std, offset, drift_v, k, mass, c, c_std, force, force_std,
                        equivalent, plain, {n: f.aicc for n, f in fits.items()}, statement, ex,
-                       fits)
+                       fits, boot)
+
+
+def _bootstrap(ex: Extremes, best: ModelFit, use_drift: bool, large_angle: bool, n: int,
+               seed: int) -> dict:
+    """Residual bootstrap of the whole analysis (all three fits and the model choice).
+
+    Replicates add resampled residuals of the selected fit (inflated by
+    sqrt(m / (m - p)) for the fitted parameters) to its fitted extremes and
+    repeat fitting and selection, so the spread includes parameter bounds and
+    the doubt about the model.
+    """
+    rng = np.random.default_rng(seed)
+    m, p = best.residuals.size, len(best.names)
+    res = best.residuals * np.sqrt(m / max(m - p, 1))
+    fitted = ex.values - best.residuals
+    zetas, es, models = [], [], []
+    for _ in range(n):
+        values = fitted + rng.choice(res, size=m, replace=True)
+        ex_b = Extremes(ex.times, values, ex.signs, ex.segment, ex.period, ex.noise, ex.dropped)
+        fits_b = {name: _fit_model(name, ex_b, use_drift, large_angle) for name in MODELS}
+        chosen = _select(fits_b)
+        zetas.append(_zeta_of(fits_b[chosen], large_angle)[0])
+        es.append(fits_b[chosen].value("e", 0.0)[0])
+        models.append(chosen)
+    return {"replicates": n, "zeta_std": float(np.std(zetas, ddof=1)),
+            "coulomb_e_std": float(np.std(es, ddof=1)),
+            "model_share": {k: models.count(k) / n for k in MODELS}}
+
+
+def _zeta_of(fit: ModelFit, large_angle: bool) -> tuple[float, float]:
+    """Viscous damping ratio and its standard error from a fit (0 ± 0 if it has none)."""
+    if large_angle:
+        return fit.value("zeta", 0.0)
+    q, q_std = fit.value("q", 1.0)
+    delta = delta_from_q(q)
+    # chain rule: d delta/dq = -2/q; d zeta/d delta = 4 pi² / (4 pi² + delta²)^1.5
+    dz = 4 * np.pi**2 / (4 * np.pi**2 + delta**2) ** 1.5 * 2.0 / q
+    return zeta_from_delta(delta), float(dz * q_std)
 
 
 def _statement(model: str, fits: dict[str, ModelFit], zeta: float, e: float,

@@ -87,7 +87,8 @@ def stiffness_report(files: Sequence[str | os.PathLike[str]], *, method: str = "
 
 def decay_report(files: Sequence[str | os.PathLike[str]], *, mass: float | None = None,
                  stiffness: float | None = None, amplitude: float | None = None,
-                 large_angle: bool = False, reader: _ReaderOpts | None = None,
+                 large_angle: bool = False, bootstrap: int = 0,
+                 reader: _ReaderOpts | None = None,
                  out: str | os.PathLike[str] | None = None) -> dict:
     """Free decays: damping, friction and frequency per record, and their spread.
 
@@ -100,7 +101,7 @@ def decay_report(files: Sequence[str | os.PathLike[str]], *, mass: float | None 
         rec = read_record(p, **dict(reader or {}))
         records.append(rec)
         results.append(analyse_record(rec, mass=mass, stiffness=stiffness, amplitude=amplitude,
-                                      large_angle=large_angle))
+                                      large_angle=large_angle, bootstrap=bootstrap))
     report = {"records": [r.to_dict() for r in results], "summary": summarise_decays(results)}
     if out is not None:
         out = Path(out)
