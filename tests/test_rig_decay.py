@@ -196,5 +196,29 @@ def test_bootstrap_errors_agree_with_covariance_and_are_seeded(tmp_path):
     again = analyse_record(rec, bootstrap=40, seed=1)
     assert boot.bootstrap["replicates"] == 40
     assert boot.zeta_std == again.zeta_std
-    assert 0.5 < boot.zeta_std / cov.zeta_std < 2.0
+    # same order as the covariance; larger, because replicates that switch to the combined
+    # model (where zeta trades off against friction) are part of the spread
+    assert 0.7 < boot.zeta_std / cov.zeta_std < 3.0
     assert boot.bootstrap["model_share"]["viscous"] > 0.5
+
+
+@pytest.mark.parametrize(("damping", "friction", "noise"), [(0.8, 0.0, 1e-4), (0.2, 0.6, 2e-5)])
+def test_reported_errors_cover_the_truth(damping, friction, noise):
+    """Over 40 noise draws the reported 95 % intervals (Student t on the fit's degrees of
+    freedom) hold the truth at least 85 % of the time. Stated regime: sample noise below
+    ~3 % of the friction offset for friction-dominated decays; at higher noise the
+    intervals are too narrow (a small refinement bias of the peaks shows up)."""
+    osc = Oscillator(2.0, 800.0, damping, friction)
+    t = np.arange(0, 8, 1 / 200)
+    clean = free_response(osc, t, [(0.0, 0.02, 0.0)])
+    hits_z, hits_e = [], []
+    for seed in range(40):
+        y = clean + np.random.default_rng(seed).normal(0, noise, t.size)
+        r = analyse_decay(t, y)
+        lo, hi = r.ci95("zeta")
+        hits_z.append(lo <= osc.zeta <= hi)
+        lo, hi = r.ci95("coulomb_e")
+        hits_e.append(lo - 1e-12 <= osc.coulomb_e <= hi + 1e-12)
+    assert np.mean(hits_z) >= 0.85
+    if friction:
+        assert np.mean(hits_e) >= 0.85

@@ -101,6 +101,21 @@ class DecayResult:
     extremes: Extremes
     fits: dict = field(repr=False, default_factory=dict)
     bootstrap: dict | None = None
+    dof: int = 0
+
+    def ci95(self, key: str) -> tuple[float, float]:
+        """95 % interval of ``zeta`` or ``coulomb_e``: value ± t(0.975, dof) standard errors.
+
+        With ~10 extremes and 5 fitted parameters the Student t factor (2.4-2.6)
+        matters; for a bootstrap it is 1.96.
+        """
+        from scipy import stats
+
+        if key not in ("zeta", "coulomb_e"):
+            raise InputError("key", key, "expected 'zeta' or 'coulomb_e'")
+        value, std = getattr(self, key), getattr(self, f"{key}_std")
+        factor = 1.96 if self.bootstrap else float(stats.t.ppf(0.975, max(self.dof, 1)))
+        return value - factor * std, value + factor * std
 
     @property
     def viscous(self) -> bool:
@@ -111,7 +126,9 @@ class DecayResult:
         """JSON-ready summary."""
         return {
             "source": self.source, "model": self.model, "zeta": self.zeta,
-            "zeta_std": self.zeta_std, "f_d": self.f_d, "f_d_std": self.f_d_std,
+            "zeta_std": self.zeta_std, "zeta_ci95": list(self.ci95("zeta")),
+            "coulomb_e_ci95": list(self.ci95("coulomb_e")), "dof": self.dof,
+            "f_d": self.f_d, "f_d_std": self.f_d_std,
             "f_n": self.f_n, "f_n_std": self.f_n_std, "r2": self.r2,
             "coulomb_e": self.coulomb_e, "coulomb_e_std": self.coulomb_e_std,
             "coulomb_loss_per_cycle": 4.0 * self.coulomb_e,
@@ -347,7 +364,7 @@ def analyse_decay(time: np.ndarray, value: np.ndarray, *, mass: float | None = N
     return DecayResult(source, model, zeta, zeta_std, f_d, f_d_std, float(f_n), float(f_n_std),
                        best.r2, e, e_std, offset, drift_v, k, mass, c, c_std, force, force_std,
                        equivalent, plain, {n: f.aicc for n, f in fits.items()}, statement, ex,
-                       fits, boot)
+                       fits, boot, int(best.residuals.size - len(best.names)))
 
 
 def _bootstrap(ex: Extremes, best: ModelFit, use_drift: bool, large_angle: bool, n: int,

@@ -9,9 +9,10 @@ Steps, each there for a real-data problem:
 3. baseline = moving average over one period (offset and slow drift);
 4. half-cycles (lobes) from baseline crossings with hysteresis of a few noise
    standard deviations (noise near zero cannot make extra crossings);
-5. each lobe's extreme refined by a least-squares parabola through all raw
-   samples in the top of the lobe (flat, quantised tops; low sampling rates,
-   where three samples give an interpolated vertex);
+5. each lobe's extreme refined by a least-squares polynomial (degree 2-4 by
+   the number of samples) through all raw samples in the top of the lobe
+   (flat, quantised tops; low sampling rates, where three samples give an
+   interpolated vertex);
 6. the first lobe (release: the hand moves the mass before letting go), any
    irregular lobes after it, ``skip`` more extremes (the release point itself)
    and an unfinished last lobe are dropped, and a lobe that is larger than the one
@@ -66,24 +67,26 @@ class Extremes:
 def _despike(y: np.ndarray) -> tuple[np.ndarray, int]:
     """Replace isolated spikes by the mean of their neighbours.
 
-    A spike is a sample far from the midpoint of its neighbours: more than 8
-    times the upper quartile of that distance over the record (which is set by
-    noise, quantisation steps or the signal's own curvature, whichever is
-    largest; flat stretches where the mass is stuck are left out), and the
-    largest such distance locally.
+    A spike is a sample far from the midpoint of its neighbours: more than 5
+    (about 6 noise standard deviations of that distance for Gaussian noise)
+    times the upper quartile of that distance over the 15 samples around it
+    (set by noise, quantisation steps or the signal's own curvature, whichever
+    is largest there; a local scale, so a quiet stuck tail does not make the
+    peaks of the moving part look like spikes), and the largest such distance
+    locally. Distances below 1e-4 of the record's range are never spikes.
     """
+    from scipy.ndimage import percentile_filter
+
     out = y.copy()
     count = 0
+    floor = 1e-4 * float(np.ptp(out))
     for _ in range(3):
         d2 = np.zeros_like(out)
         d2[1:-1] = np.abs(out[1:-1] - 0.5 * (out[:-2] + out[2:]))
-        moving = d2[1:-1][d2[1:-1] > 0]  # a stuck (flat) stretch says nothing about the scale
-        if moving.size == 0:
-            break
-        threshold = 8.0 * float(np.quantile(moving, 0.75)) + 1e-12 * float(np.ptp(out))
+        local = percentile_filter(d2, 75, size=15, mode="nearest")
         local_max = np.zeros(out.size, dtype=bool)
         local_max[1:-1] = (d2[1:-1] >= d2[:-2]) & (d2[1:-1] >= d2[2:])
-        spikes = np.flatnonzero((d2 > threshold) & local_max)
+        spikes = np.flatnonzero((d2 > 5.0 * local + floor) & local_max)
         if spikes.size == 0:
             break
         out[spikes] = 0.5 * (out[spikes - 1] + out[spikes + 1])
@@ -149,8 +152,10 @@ def _refine(t: np.ndarray, y: np.ndarray, centred_raw: np.ndarray, lo: int, hi: 
     tc = t[j].mean()
     scale = max(float(np.ptp(t[j])), 1e-300)
     tau = (t[j] - tc) / scale
-    # a cubic where there are enough samples: with dry friction the two sides of a peak have
-    # different curvature (the equilibrium switches at the reversal), which tilts a parabola
+    # higher degree where there are enough samples: with dry friction the two sides of a peak
+    # have different curvature (the equilibrium switches at the reversal), which tilts a
+    # parabola (odd terms), and over the top 70 % of a cosine a parabola's vertex is low by
+    # A^4/280 in relative terms; a quartic for the value brings that bias to ~0.04 % of e
     deg = 3 if j.size >= 6 else 2
     coef = np.polyfit(tau, y[j], deg)
     roots = np.roots(np.polyder(coef))
@@ -162,6 +167,8 @@ def _refine(t: np.ndarray, y: np.ndarray, centred_raw: np.ndarray, lo: int, hi: 
         return float(tc), float(np.mean(y[j]) if right - left > 2 else y[lo + i_max])
     i_ref = (t[lo + i_max] - tc) / scale
     r = float(cand[np.argmin(np.abs(cand - i_ref))])
+    if j.size >= 9:  # the time from the cubic (steadier), the value from a quartic
+        return float(tc + r * scale), float(np.polyval(np.polyfit(tau, y[j], 4), r))
     return float(tc + r * scale), float(np.polyval(coef, r))
 
 
