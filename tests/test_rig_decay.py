@@ -157,6 +157,8 @@ def test_pendulum_each_record(pendulum):
         assert ex.times[0] > 0.3
         assert abs(rec.get("angle")[0]) > 0.7  # the record starts held near 45-135 degrees
         assert ex.times.size >= 11
+        # quantised (0.09 degree steps) but clean: no sample may be taken for a spike
+        assert ex.dropped["spikes"] == 0
         # not purely viscous: the combined law wins by a wide AICc margin
         assert res.model == "combined"
         assert res.aicc["viscous"] - res.aicc["combined"] > 10

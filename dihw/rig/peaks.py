@@ -73,13 +73,19 @@ def _despike(y: np.ndarray) -> tuple[np.ndarray, int]:
     (set by noise, quantisation steps or the signal's own curvature, whichever
     is largest there; a local scale, so a quiet stuck tail does not make the
     peaks of the moving part look like spikes), and the largest such distance
-    locally. Distances below 1e-4 of the record's range are never spikes.
+    locally. Distances below 1e-4 of the record's range or 1.5 quantisation
+    steps (the 5th percentile of the non-zero sample-to-sample changes) are
+    never spikes.
     """
     from scipy.ndimage import percentile_filter
 
     out = y.copy()
     count = 0
-    floor = 1e-4 * float(np.ptp(out))
+    # a one-sample flicker of the least significant bit is quantisation, not a spike
+    steps = np.abs(np.diff(out))
+    steps = steps[steps > 0]
+    lsb = float(np.percentile(steps, 5)) if steps.size else 0.0
+    floor = max(1e-4 * float(np.ptp(out)), 1.5 * lsb)
     for _ in range(3):
         d2 = np.zeros_like(out)
         d2[1:-1] = np.abs(out[1:-1] - 0.5 * (out[:-2] + out[2:]))
