@@ -385,7 +385,8 @@ def plot_spindown(result: SpindownResult, path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(result.time[~result.coast], result.speed[~result.coast], ".", ms=3, label="driven")
+    ax.plot(result.time[~result.coast], result.speed[~result.coast], ".", ms=3,
+            label="driven (and thread release)")
     ax.plot(result.time[result.coast], result.speed[result.coast], ".", ms=3, label="coast")
     if result.fit is not None:
         tt = np.linspace(result.coast_start_time, result.time[-1], 400)

@@ -318,7 +318,7 @@ def plot_stiffness(fits: Sequence[StiffnessFit], path, title: str = "static load
         if fit.outliers:
             idx = list(fit.outliers)
             ax.plot(fit.force[idx], fit.displacement[idx] * 1e3, "x", color="red", ms=10,
-                    label="distrusted (Huber)")
+                    label="outlier (rejected by the robust fit)")
     ax.set_xlabel("force (N)")
     ax.set_ylabel("displacement (mm)")
     ax.set_title(title)
