@@ -23,9 +23,10 @@ def test_public_names_are_documented(name):
         obj = getattr(module, public)
         if inspect.isfunction(obj) or inspect.isclass(obj):
             assert inspect.getdoc(obj), f"{name}.{public} has no docstring"
-        if inspect.isfunction(obj) and len(inspect.signature(obj).parameters) > 2:
+        if inspect.isfunction(obj):
             doc = inspect.getdoc(obj)
-            assert "Parameters" in doc or "``" in doc, f"{name}.{public}: parameters undocumented"
+            missing = [p for p in inspect.signature(obj).parameters if p.lstrip("*") not in doc]
+            assert not missing, f"{name}.{public}: parameters {missing} not documented"
 
 
 @pytest.mark.parametrize(("func", "kwargs", "pattern"), [

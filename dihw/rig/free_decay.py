@@ -421,7 +421,15 @@ def _statement(model: str, fits: dict[str, ModelFit], zeta: float, e: float,
 
 
 def analyse_record(record: Record, **kwargs) -> DecayResult:
-    """:func:`analyse_decay` on a record's ``displacement`` (or ``angle``) against ``time``."""
+    """:func:`analyse_decay` on a record's ``displacement`` (or ``angle``) against ``time``.
+
+    Parameters
+    ----------
+    record : Record
+        A record with ``time`` and ``displacement`` or ``angle`` columns.
+    **kwargs
+        Keyword arguments of :func:`analyse_decay` (``source`` defaults to the file).
+    """
     quantity = "displacement" if "displacement" in record.columns else "angle"
     if quantity == "angle" and "angle" not in record.columns:
         record.get("displacement")
@@ -430,7 +438,7 @@ def analyse_record(record: Record, **kwargs) -> DecayResult:
 
 
 def summarise_decays(results: list[DecayResult]) -> dict:
-    """Mean and standard deviation over records of the main identified values."""
+    """Mean and standard deviation over ``results`` (one per record) of the main values."""
     if not results:
         raise InputError("records", 0, "no decay results to summarise")
     out: dict = {"n_records": len(results),

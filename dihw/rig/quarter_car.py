@@ -49,7 +49,11 @@ class QuarterCar(FrozenModel):
 
 
 def load_quarter_car(path: str | os.PathLike[str], table: str = "quarter_car") -> QuarterCar:
-    """Read ``[table]`` (default ``[quarter_car]``) of a design TOML into a :class:`QuarterCar`."""
+    """Read ``[table]`` (default ``[quarter_car]``) of the design TOML at ``path``.
+
+    Returns a :class:`QuarterCar`; masses, stiffnesses and damping must be positive
+    (``c`` may be 0).
+    """
     data = load_toml(path)
     if table not in data:
         raise InputError(f"{path}: [{table}]", None, "table is missing")
@@ -63,7 +67,10 @@ def load_quarter_car(path: str | os.PathLike[str], table: str = "quarter_car") -
 
 
 def state_space(qc: QuarterCar) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(A, B, C): state [z_s, z_u, z_s', z_u'], input z_g (m), output rows z_s and z_u (m)."""
+    """State-space matrices (A, B, C) of the rig ``qc``.
+
+    State [z_s, z_u, z_s', z_u'], input z_g (m), output rows z_s and z_u (m).
+    """
     ms, mu, k, c, kt = qc.m_s, qc.m_u, qc.k, qc.c, qc.k_t
     a = np.array([
         [0, 0, 1, 0],
@@ -77,7 +84,8 @@ def state_space(qc: QuarterCar) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def step_response(qc: QuarterCar, t: np.ndarray, amplitude: float) -> np.ndarray:
-    """Exact sprung-mass displacement (m) at times ``t`` (s) for a ground step at ``t = 0``.
+    """Exact sprung-mass displacement (m) of ``qc`` at times ``t`` (s) for a ground step
+    of height ``amplitude`` (m) at ``t = 0``.
 
     Times before 0 give 0. Shape of ``t``.
     """
@@ -220,6 +228,15 @@ def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
     sampled at the measurement's times and both sets of metrics use the same
     definitions (final value = mean of the last 10 % of the record).
 
+    Parameters
+    ----------
+    qc : QuarterCar
+        Identified rig model.
+    runs : sequence of (time, displacement)
+        Measured sprung-mass step runs (s, m); see :func:`align_and_average`.
+    amplitude : float
+        Height of the ground step in m.
+
     Returns
     -------
     dict
@@ -254,7 +271,10 @@ def compare_step(qc: QuarterCar, runs: Sequence[tuple[np.ndarray, np.ndarray]],
 
 
 def plot_step_comparison(result: dict, path) -> None:
-    """Overlay of the averaged measurement (±1 std band) and the model, to a PNG."""
+    """Overlay of the averaged measurement (±1 std band) and the model, to a PNG.
+
+    ``result`` is the dict of :func:`compare_step`; ``path`` the PNG to write.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -275,8 +295,11 @@ def plot_step_comparison(result: dict, path) -> None:
 
 
 def scale_quarter_car(qc: QuarterCar, factor: float) -> QuarterCar:
-    """Divide every parameter by ``factor`` (full size -> rig); natural frequencies, damping
-    ratios and responses to a ground displacement are unchanged."""
+    """Divide every parameter of ``qc`` by ``factor`` (full size -> rig).
+
+    Natural frequencies, damping ratios and responses to a ground displacement
+    are unchanged.
+    """
     if not factor > 0:
         raise InputError("scale factor", factor, "must be positive")
     return QuarterCar(**{k: v / factor for k, v in qc.model_dump().items()})

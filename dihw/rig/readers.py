@@ -130,6 +130,8 @@ class Record:
 def unit_factor(unit: str, dimension: str, field_name: str) -> float:
     """SI value of one ``unit`` of ``dimension`` (``unit_factor("mm", "length", ...)`` = 1e-3).
 
+    ``field_name`` names the value in error messages.
+
     Raises
     ------
     InputError
@@ -406,7 +408,14 @@ def read_record(path: str | os.PathLike[str], **kwargs: Any) -> Record:
 
     ``.csv``/``.tsv``/``.xlsx`` and delimited text with several columns are
     tables (:func:`read_table`); text files with one value per line are logs
-    (:func:`read_log`). Keyword arguments go to the chosen reader.
+    (:func:`read_log`).
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    **kwargs
+        Options of the chosen reader; those of the other reader are ignored.
     """
     path = Path(path)
     if not path.is_file():
@@ -451,6 +460,6 @@ def check_timestamps(time: np.ndarray, path: str, field_name: str = "time") -> N
 
 
 def require_points(n: int, minimum: int, what: str, where: str) -> None:
-    """InputError if ``n < minimum`` (``what`` names the thing counted)."""
+    """InputError if ``n < minimum`` (``what`` names the thing counted, ``where`` the data)."""
     if n < minimum:
         raise InputError(f"{where}: {what}", n, f"too few; at least {minimum} are needed")

@@ -92,9 +92,17 @@ def decay_report(files: Sequence[str | os.PathLike[str]], *, mass: float | None 
                  out: str | os.PathLike[str] | None = None) -> dict:
     """Free decays: damping, friction and frequency per record, and their spread.
 
-    Parameters are those of :func:`dihw.rig.free_decay.analyse_decay`;
-    ``out`` receives ``decay.json`` and, per record, ``<stem>_extremes.csv``
-    and ``<stem>_decay.png``.
+    Parameters
+    ----------
+    files : sequence of path-like
+        Records (files or glob patterns).
+    mass, stiffness, amplitude, large_angle, bootstrap
+        As for :func:`dihw.rig.free_decay.analyse_decay` (kg, N/m, m or rad).
+    reader : mapping, optional
+        Options for :func:`dihw.rig.readers.read_record`.
+    out : path-like, optional
+        Folder for ``decay.json`` and, per record, ``<stem>_extremes.csv`` and
+        ``<stem>_decay.png``.
     """
     results, records = [], []
     for p in expand_paths(files):
@@ -123,6 +131,10 @@ def spindown_report(file: str | os.PathLike[str], *, inertia: float,
                     reader: _ReaderOpts | None = None,
                     out: str | os.PathLike[str] | None = None) -> dict:
     """Spin-down: cleaning, driven/coast split, base-loss fit, optional eddy comparison.
+
+    ``inertia`` is J in kg·m²; ``reader`` holds options for
+    :func:`dihw.rig.readers.read_record`; ``out`` a folder for the JSON, the
+    speed CSV and the plot.
 
     The file holds revolution timestamps (a ``time`` column only) or speed
     samples (``time`` and ``speed``). With ``eddy_curve`` (CSV ``speed_rad_s,
@@ -168,7 +180,18 @@ def compare_report(files: Sequence[str | os.PathLike[str]], model: str | os.Path
                    out: str | os.PathLike[str] | None = None) -> dict:
     """Averaged step runs against the exact step response of the rig model in ``model``.
 
-    ``amplitude`` (m) defaults to ``[step] amplitude`` of the model file.
+    Parameters
+    ----------
+    files : sequence of path-like
+        Step runs (files or glob patterns) with ``time`` and ``displacement``.
+    model : path-like
+        Rig TOML with a ``[quarter_car]`` table.
+    amplitude : float, optional
+        Ground step height in m; default ``[step] amplitude`` of the model file.
+    reader : mapping, optional
+        Options for :func:`dihw.rig.readers.read_record`.
+    out : path-like, optional
+        Folder for ``compare.json``, ``step_comparison.csv`` and ``.png``.
     """
     from dihw.io.toml_file import load_toml
     from dihw.units import to_si

@@ -18,7 +18,7 @@ __all__ = ["sidecar_path", "write_sidecar"]
 
 
 def sidecar_path(data_path: str | os.PathLike[str]) -> Path:
-    """The sidecar of a data file: same folder and stem, suffix ``.toml``."""
+    """The sidecar of the data file ``data_path``: same folder and stem, suffix ``.toml``."""
     return Path(data_path).with_suffix(".toml")
 
 
@@ -55,7 +55,8 @@ def _table(name: str, data: dict[str, Any], lines: list[str]) -> None:
 
 def write_sidecar(path: str | os.PathLike[str], tables: dict[str, dict[str, Any]],
                   comment: str = "") -> Path:
-    """Write ``tables`` (name -> mapping, nested mappings become sub-tables) to ``path``."""
+    """Write ``tables`` (name -> mapping, nested mappings become sub-tables) to ``path``,
+    headed by ``comment`` (one ``#`` line per line)."""
     lines = [f"# {line}" for line in comment.splitlines()] + ([""] if comment else [])
     for name, data in tables.items():
         _table(name, data, lines)

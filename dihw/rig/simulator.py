@@ -157,8 +157,11 @@ def simulate_static(path: str | os.PathLike[str], *, stiffness: float = 563.71,
     """Write a static load test (``set, added_mass_g, displacement_mm``) with several sets.
 
     Displacement ``x0 + m g / k_s`` per set, where ``k_s`` is ``stiffness``
-    times ``1 + set_spread * N(0, 1)``; ``outliers`` rows get a misread of
-    about 10 noise standard deviations (at least 1 mm).
+    (N/m) times ``1 + set_spread * N(0, 1)``, for the added ``masses`` (kg),
+    with sensor ``noise`` (m, std) and ``quantum`` (m, quantisation step);
+    ``outliers`` rows get a misread of about 10 noise standard deviations (at
+    least 1 mm). ``path`` is the CSV, ``sets`` the number of result sets,
+    ``x0`` the unloaded reading (m), ``seed`` the random seed.
     """
     path = Path(path)
     _non_negative(noise=noise, quantum=quantum, outliers=outliers, set_spread=set_spread)
@@ -196,7 +199,8 @@ def simulate_static(path: str | os.PathLike[str], *, stiffness: float = 563.71,
 def eddy_torque(w: np.ndarray, peak_torque: float, peak_speed: float) -> np.ndarray:
     """Eddy-brake torque (N·m) of the single-pole form ``2 T_pk (w/w_pk) / (1 + (w/w_pk)²)``.
 
-    Linear at low speed with slope ``2 T_pk / w_pk``, maximal ``T_pk`` at ``w_pk``.
+    ``w`` in rad/s, ``peak_torque`` T_pk in N·m, ``peak_speed`` w_pk in rad/s:
+    linear at low speed with slope ``2 T_pk / w_pk``, maximal ``T_pk`` at ``w_pk``.
     """
     r = np.asarray(w, dtype=float) / peak_speed
     return 2.0 * peak_torque * r / (1.0 + r * r)
@@ -217,6 +221,25 @@ def simulate_spindown(path: str | os.PathLike[str], *, inertia: float = 7.5e-4,
     (``eddy_peak_torque > 0``) a predicted torque-speed curve
     ``<stem>_eddy_curve.csv`` (``speed_rad_s, torque_N_m``) is written too,
     scaled by ``1 + curve_error`` to mimic a model error.
+
+    Parameters
+    ----------
+    path : path-like
+        CSV of timestamps to write.
+    inertia, c_base, coulomb_torque : float
+        Truth: J (kg·m²), viscous c (N·m·s/rad), Coulomb T_c (N·m).
+    eddy_peak_torque, eddy_peak_speed : float
+        Eddy torque curve :func:`eddy_torque` (N·m, rad/s); 0 torque = no magnet.
+    drive_mass, spool_radius, thread_length : float
+        The spin-up: kg, m, m.
+    jitter : float
+        Timestamp noise std in s.
+    double_triggers, missed_triggers : int
+        Extra timestamps shortly after a true one, and dropped timestamps.
+    curve_error : float
+        Relative error of the written "predicted" eddy curve.
+    seed : int
+        Seed of the random generator.
     """
     from scipy.integrate import solve_ivp
 
@@ -308,10 +331,14 @@ def simulate_step_runs(folder: str | os.PathLike[str], qc: QuarterCar, *,
                        model_error: dict | None = None, seed: int = 0) -> list[Path]:
     """Write repeated ground-step runs ``time_s, displacement_mm`` (sprung mass) of a rig.
 
-    Each run starts ``pre`` s plus a random delay before the step (so runs
-    must be aligned), has its own sensor offset, noise and quantisation. The
-    "true rig" is ``qc`` with parameters multiplied by ``model_error`` factors
-    (e.g. ``{"c": 1.2}``), so model and rig can be made to differ on purpose.
+    Each run starts ``pre`` s plus a random delay (uniform up to
+    ``delay_spread`` s) before the step of height ``amplitude`` (m), so runs
+    must be aligned; it lasts ``duration`` s after ``pre`` at ``sample_rate``
+    Hz and has its own sensor offset (std ``offset_spread``, m), ``noise`` (m)
+    and ``quantum`` (m). The "true rig" is ``qc`` with parameters multiplied by
+    ``model_error`` factors (e.g. ``{"c": 1.2}``), so model and rig can be made
+    to differ on purpose. Files ``step_run_NN.csv`` go to ``folder``; ``runs``
+    is their number and ``seed`` the random seed.
     """
     folder = Path(folder)
     _positive(runs=runs, duration=duration, sample_rate=sample_rate)
@@ -346,7 +373,8 @@ def simulate_step_runs(folder: str | os.PathLike[str], qc: QuarterCar, *,
 
 
 def eddy_curve_from_file(path: str | os.PathLike[str]) -> EddyCurve:
-    """Read a torque-speed CSV (``speed_rad_s``, ``torque_N_m``) into an :class:`EddyCurve`."""
+    """Read the torque-speed CSV at ``path`` (``speed_rad_s``, ``torque_N_m``) into an
+    :class:`EddyCurve`."""
     from dihw.rig.readers import read_table
 
     rec = read_table(path)

@@ -80,6 +80,13 @@ def clean_revolutions(times: np.ndarray, where: str = "timestamps") -> tuple[np.
     inserted at its middle. Exact duplicates and decreasing timestamps are
     errors (the log is corrupt, not noisy).
 
+    Parameters
+    ----------
+    times : ndarray
+        Revolution timestamps in s.
+    where : str
+        Name for error messages.
+
     Returns
     -------
     times : ndarray
@@ -121,7 +128,11 @@ def clean_revolutions(times: np.ndarray, where: str = "timestamps") -> tuple[np.
 
 
 def coast_speed(t: np.ndarray, w0: float, c: float, t_c: float, inertia: float) -> np.ndarray:
-    """Exact coast speed (rad/s) of ``J w' = -T_c - c w`` from ``w0`` at ``t = 0``; 0 after stop."""
+    """Exact coast speed (rad/s) of ``J w' = -T_c - c w`` from ``w0`` at ``t = 0``; 0 after stop.
+
+    ``t`` in s, ``w0`` in rad/s, ``c`` in N·m·s/rad, ``t_c`` (T_c) in N·m,
+    ``inertia`` (J) in kg·m².
+    """
     t = np.asarray(t, dtype=float)
     a, b = c / inertia, t_c / inertia
     if a < 1e-12:
@@ -132,7 +143,11 @@ def coast_speed(t: np.ndarray, w0: float, c: float, t_c: float, inertia: float) 
 
 
 def coast_angle(t: np.ndarray, w0: float, c: float, t_c: float, inertia: float) -> np.ndarray:
-    """Exact coast angle (rad) turned since ``t = 0``; constant after the flywheel stops."""
+    """Exact coast angle (rad) turned since ``t = 0``; constant after the flywheel stops.
+
+    Same arguments as :func:`coast_speed`: ``t`` (s), ``w0`` (rad/s), ``c``
+    (N·m·s/rad), ``t_c`` (N·m), ``inertia`` (kg·m²).
+    """
     t = np.asarray(t, dtype=float)
     a, b = c / inertia, t_c / inertia
     if b > 0:
@@ -334,6 +349,17 @@ def compare_eddy(result: SpindownResult, times: np.ndarray, curve: EddyCurve, *,
     revolution-average speeds of measurement and simulation are compared
     where the eddy torque exceeds the base losses.
 
+    Parameters
+    ----------
+    result : SpindownResult
+        The magnet run analysed by :func:`analyse_timestamps`.
+    times : ndarray
+        Its raw revolution timestamps in s.
+    curve : EddyCurve
+        Predicted eddy torque against speed.
+    c_base, coulomb_torque : float
+        Base losses (N·m·s/rad, N·m), from a run without magnets.
+
     Returns
     -------
     dict
@@ -378,7 +404,10 @@ def compare_eddy(result: SpindownResult, times: np.ndarray, curve: EddyCurve, *,
 
 
 def plot_spindown(result: SpindownResult, path) -> None:
-    """Speed against time with the driven/coast split and the fitted coast, to a PNG."""
+    """Speed against time with the driven/coast split and the fitted coast.
+
+    ``result`` from :func:`analyse_timestamps`; ``path`` the PNG to write.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

@@ -271,7 +271,14 @@ def fit_record(record: Record, *, robust: bool = False,
                gravity: float = STANDARD_GRAVITY) -> list[StiffnessFit]:
     """Fit each result set of a record (a ``set`` column splits it).
 
-    The force is the ``force`` column if present, else ``mass * gravity``.
+    Parameters
+    ----------
+    record : Record
+        With ``displacement`` and ``force`` or ``mass`` columns.
+    robust : bool
+        Huber fit with outlier rejection instead of ordinary least squares.
+    gravity : float
+        m/s²; the force is the ``force`` column if present, else ``mass * gravity``.
     """
     fits = []
     for rec in record.split_sets():
@@ -286,7 +293,7 @@ def fit_record(record: Record, *, robust: bool = False,
 
 
 def summarise_stiffness(fits: Sequence[StiffnessFit]) -> StiffnessSummary:
-    """Mean, standard deviation and 95 % interval of the mean of ``k`` over sets."""
+    """Mean, standard deviation and 95 % interval of the mean of ``k`` over the ``fits``."""
     from scipy import stats
 
     if not fits:
@@ -302,7 +309,8 @@ def summarise_stiffness(fits: Sequence[StiffnessFit]) -> StiffnessSummary:
 
 
 def plot_stiffness(fits: Sequence[StiffnessFit], path, title: str = "static load test") -> None:
-    """Plot every set (points, fit line, distrusted points circled) to a PNG at ``path``."""
+    """Plot the ``fits`` of every set (points, fit line, outliers crossed) to a PNG at
+    ``path`` with ``title``."""
     import matplotlib
 
     matplotlib.use("Agg")
