@@ -1,0 +1,1 @@
+"""Vehicle models: quarter car with inerter layouts and controllers, roads, metrics, exact answers."""

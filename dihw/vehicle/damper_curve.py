@@ -1,0 +1,116 @@
+"""Non-linear damper given as a force–velocity table (for example an eddy-current strut curve).
+
+CSV format (the damper designer's output): columns ``velocity_m_s`` and
+``force_N``. Velocity is the strut velocity in compression (ż_u − ż_s), force
+the damper force resisting it (same sign as the velocity for a dissipative
+damper). A table with only v >= 0 is mirrored as an odd function. Between
+points the force is interpolated linearly; beyond the ends it is extended with
+the slope of the last segment.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from dihw.errors import DataFileError, InputError
+
+__all__ = ["ForceVelocityTable", "read_force_velocity_csv"]
+
+
+@dataclass(frozen=True)
+class ForceVelocityTable:
+    """Damper force F(v), N, as a table over strut velocity v, m/s.
+
+    Parameters
+    ----------
+    velocity : array_like
+        Strictly increasing strut velocities, m/s.
+    force : array_like
+        Damper force at each velocity, N; F v >= 0 (the damper dissipates).
+    """
+
+    velocity: np.ndarray
+    force: np.ndarray
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.velocity, dtype=float).ravel()
+        f = np.asarray(self.force, dtype=float).ravel()
+        if v.size != f.size:
+            raise InputError("force", f.size, f"needs one value per velocity ({v.size})")
+        if v.size < 2:
+            raise InputError("velocity", v.tolist(), "needs at least two points")
+        if not (np.all(np.isfinite(v)) and np.all(np.isfinite(f))):
+            raise InputError("velocity/force", "non-finite", "values must be finite")
+        if np.any(np.diff(v) <= 0):
+            i = int(np.argmax(np.diff(v) <= 0)) + 1
+            raise InputError("velocity", float(v[i]), "must be strictly increasing")
+        if np.any(f * v < 0):
+            i = int(np.argmax(f * v < 0))
+            raise InputError("force", float(f[i]),
+                             f"has the opposite sign to velocity {v[i]} m/s: a damper dissipates")
+        if v[0] >= 0:  # one-sided table: mirror as an odd function
+            pos = v > 0
+            v = np.concatenate([-v[pos][::-1], [0.0], v[pos]])
+            f = np.concatenate([-f[pos][::-1], [0.0], f[pos]])
+        object.__setattr__(self, "velocity", v)
+        object.__setattr__(self, "force", f)
+
+    def __call__(self, velocity: np.ndarray) -> np.ndarray:
+        """Damper force, N, at strut velocity ``velocity`` (m/s); linear beyond the table ends."""
+        v, f = self.velocity, self.force
+        x = np.asarray(velocity, dtype=float)
+        out = np.interp(x, v, f)
+        lo_slope = (f[1] - f[0]) / (v[1] - v[0])
+        hi_slope = (f[-1] - f[-2]) / (v[-1] - v[-2])
+        out = np.where(x < v[0], f[0] + lo_slope * (x - v[0]), out)
+        return np.where(x > v[-1], f[-1] + hi_slope * (x - v[-1]), out)
+
+    @property
+    def linearised_damping(self) -> float:
+        """Slope dF/dv at v = 0, N·s/m (the small-motion equivalent linear damper)."""
+        return float(np.interp(0.0, self.velocity[1:], np.diff(self.force) / np.diff(self.velocity)))
+
+    @classmethod
+    def linear(cls, c: float, v_max: float = 2.0) -> ForceVelocityTable:
+        """The table of a linear damper c (N·s/m) over ±v_max (m/s); for checks."""
+        v = np.array([-v_max, 0.0, v_max])
+        return cls(v, c * v)
+
+
+def read_force_velocity_csv(path: str | os.PathLike[str]) -> ForceVelocityTable:
+    """Read a damper curve CSV with columns ``velocity_m_s`` and ``force_N``.
+
+    Raises
+    ------
+    DataFileError
+        If the file is missing, a column is absent, a value is not a number,
+        or the curve is not a valid damper curve.
+    """
+    import pandas as pd
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise DataFileError(path, "file", path, "does not exist")
+    try:
+        frame = pd.read_csv(path, comment="#")
+    except Exception as exc:  # pandas raises several parser errors
+        raise DataFileError(path, "file", path, f"is not a readable CSV ({exc})") from None
+    for col in ("velocity_m_s", "force_N"):
+        if col not in frame.columns:
+            raise DataFileError(path, f"column '{col}'", list(frame.columns), "is missing")
+    values = {}
+    for col in ("velocity_m_s", "force_N"):
+        numeric = pd.to_numeric(frame[col], errors="coerce")
+        bad = numeric.isna() | ~np.isfinite(numeric.fillna(0.0))
+        if bad.any():
+            row = int(np.argmax(bad.to_numpy()))
+            raise DataFileError(path, f"column '{col}'", frame[col].iloc[row],
+                                "is not a finite number", row=row + 2)
+        values[col] = numeric.to_numpy(dtype=float)
+    try:
+        return ForceVelocityTable(values["velocity_m_s"], values["force_N"])
+    except InputError as exc:
+        raise DataFileError(path, exc.field, exc.value, exc.reason) from None

@@ -1,0 +1,124 @@
+"""Metrics of sampled responses: RMS values over a window and step-response transient figures.
+
+RMS is the trapezoidal time average √(∫ y² dt / T) over the samples of the
+window (default: 0–5 s at 1 ms, the source study's window); with the 0.1 m
+step applied at t = 0 this is the convention that reproduces the study's
+published RMS tyre load (the t = 0 sample, k_t·0.1, gets half weight).
+Transient figures interpolate between samples: linear interpolation for the
+10 %/90 % and 2 %-band crossings, a parabola through the three samples around
+the maximum for peak time and overshoot.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+
+__all__ = ["STEP_METRICS", "response_metrics", "rms", "step_metrics"]
+
+STEP_METRICS = ("rise_time", "peak_time", "overshoot_pct", "settling_time")
+
+
+def rms(y: Any, dt: float) -> np.ndarray:
+    """Trapezoidal RMS over axis 0 of samples ``y`` spaced ``dt`` (s); same units as ``y``."""
+    y = np.asarray(y, dtype=float)
+    if y.shape[0] < 2:
+        raise InputError("samples", y.shape[0], "need at least two samples for an RMS")
+    sq = y * y
+    integral = dt * (sq.sum(axis=0) - 0.5 * (sq[0] + sq[-1]))
+    return np.sqrt(integral / (dt * (y.shape[0] - 1)))
+
+
+def _crossing(t: np.ndarray, y: np.ndarray, level: np.ndarray) -> np.ndarray:
+    """First time y rises through ``level`` per column, linearly interpolated (NaN if never)."""
+    above = y >= level
+    j = np.argmax(above, axis=0)
+    cols = np.arange(y.shape[1])
+    found = above[j, cols]
+    jm = np.maximum(j - 1, 0)
+    y0, y1 = y[jm, cols], y[j, cols]
+    frac = np.where(y1 != y0, (level - y0) / np.where(y1 != y0, y1 - y0, 1.0), 0.0)
+    tc = np.where(j == 0, t[0], t[jm] + frac * (t[j] - t[jm]))
+    return np.where(found, tc, np.nan)
+
+
+def step_metrics(t: Any, y: Any, final: Any, band: float = 0.02) -> dict[str, np.ndarray]:
+    """Rise time 10–90 % (s), peak time (s), overshoot (%), settling time (s) of a step response.
+
+    Parameters
+    ----------
+    t : array (n_t,)
+        Sample times, s (uniform).
+    y : array (n_t,) or (n_t, n)
+        Response, e.g. body displacement z_s (m).
+    final : float or array (n,)
+        Final (steady-state) value, e.g. the road step height.
+    band : float
+        Settling band as a fraction of |final| (default 2 %).
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    squeeze = y.ndim == 1
+    y2 = y[:, None] if squeeze else y
+    final = np.broadcast_to(np.asarray(final, dtype=float), (y2.shape[1],))
+    if np.any(final == 0):
+        raise InputError("final", final.tolist(), "must be non-zero for step metrics")
+    sign = np.sign(final)
+    yn = y2 * sign  # make every response rise
+    fa = np.abs(final)
+    rise = _crossing(t, yn, 0.9 * fa) - _crossing(t, yn, 0.1 * fa)
+    cols = np.arange(y2.shape[1])
+    j = np.clip(np.argmax(yn, axis=0), 1, len(t) - 2)
+    ym, y0, yp = yn[j - 1, cols], yn[j, cols], yn[j + 1, cols]
+    denom = ym - 2 * y0 + yp
+    shift = np.where(denom < 0, 0.5 * (ym - yp) / np.where(denom < 0, denom, -1.0), 0.0)
+    shift = np.clip(shift, -1.0, 1.0)
+    dt = t[1] - t[0]
+    peak_time = t[j] + shift * dt
+    peak = y0 - 0.25 * (ym - yp) * shift
+    overshoot = (peak - fa) / fa * 100.0
+    err = np.abs(yn - fa)
+    limit = band * fa
+    out = err > limit
+    last = len(t) - 1 - np.argmax(out[::-1], axis=0)
+    never = ~out.any(axis=0)
+    nxt = np.minimum(last + 1, len(t) - 1)
+    e0, e1 = err[last, cols], err[nxt, cols]
+    frac = np.where(e0 != e1, (e0 - limit) / np.where(e0 != e1, e0 - e1, 1.0), 0.0)
+    settling = np.where(never, t[0], t[last] + np.clip(frac, 0, 1) * dt)
+    settling = np.where(out[-1], np.nan, settling)  # not settled within the window
+    result = {"rise_time": rise, "peak_time": peak_time, "overshoot_pct": overshoot,
+              "settling_time": settling}
+    return {k: (v[0] if squeeze else v) for k, v in result.items()}
+
+
+def response_metrics(response, *, window: tuple[float, float] = (0.0, 5.0),
+                     step_height: float | None = None) -> dict[str, np.ndarray]:
+    """RMS acceleration (m/s²), tyre load (N), deflection (m) and, for a step, transient figures.
+
+    Parameters
+    ----------
+    response : QuarterCarResponse
+        Simulated histories.
+    window : (float, float)
+        Time window, s, over which the RMS values are taken (default 0–5 s).
+    step_height : float, optional
+        Road step height, m; when given the step metrics of z_s are added.
+    """
+    t = response.t
+    lo, hi = window
+    sel = (t >= lo - 1e-12) & (t <= hi + 1e-12)
+    if sel.sum() < 2 or t[-1] < hi - 1e-9:
+        raise InputError("window", window, f"is not covered by the simulation (0..{t[-1]:g} s)")
+    dt = t[1] - t[0]
+    out = {
+        "rms_acceleration": rms(response.a_s[sel], dt),
+        "rms_tyre_load": rms(response.tyre_load[sel], dt),
+        "rms_deflection": rms(response.deflection[sel], dt),
+    }
+    if step_height is not None:
+        out |= step_metrics(t[sel], response.z_s[sel], step_height)
+    return out

@@ -1,0 +1,242 @@
+"""Time simulation of a batch of quarter cars with any layout, element and controller.
+
+State rows: z_s, z_u, ż_s, ż_u (m, m/s), then the series-branch node (y, and
+ẏ for an inertial node). The controller is sampled once per step (see
+:mod:`dihw.vehicle.controllers`); the road, the table damper and every
+linear element are evaluated at every solver stage. Accelerations are
+recorded at each sample with the setting held over the following step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError, SolverError
+from dihw.vehicle.controllers import Controller, Passive, Sample, Setting
+from dihw.vehicle.dp5 import DP5_C, dp5_step
+from dihw.vehicle.parameters import GearMechanism, QuarterCar
+from dihw.vehicle.roads import Road
+
+__all__ = ["QuarterCarResponse", "simulate_quarter_car", "suspension_derivative"]
+
+
+@dataclass(frozen=True)
+class _Arrays:
+    """Car parameters broadcast to the batch (built once per simulation)."""
+
+    m_s: np.ndarray
+    m_u: np.ndarray
+    k: np.ndarray
+    k_t: np.ndarray
+    m_gr: np.ndarray
+    k_gr: np.ndarray | None
+    branch: dict[str, np.ndarray] | None
+    inertial_branch: bool
+    curve: Any
+
+    @classmethod
+    def of(cls, car: QuarterCar) -> _Arrays:
+        n = car.size
+        branch = None
+        if car.branch is not None:
+            branch = {f: car.broadcast(f"branch.{f}") for f in ("k1", "c1", "b1", "k2", "c2", "b2")}
+        gear = car.gear
+        return cls(
+            car.broadcast("m_s"), car.broadcast("m_u"), car.broadcast("k"),
+            car.broadcast("k_t"),
+            car.broadcast("gear.m_gr") if gear else np.zeros(n),
+            car.broadcast("gear.k_gr") if gear else None,
+            branch, bool(car.branch is not None and car.branch.inertial), car.damper_curve,
+        )
+
+    @property
+    def n_states(self) -> int:
+        if self.branch is None:
+            return 4
+        return 6 if self.inertial_branch else 5
+
+
+def suspension_derivative(p: _Arrays, x: np.ndarray, z_g: np.ndarray, s: Setting) -> np.ndarray:
+    """dx/dt of the batch at state ``x`` (rows as in the module doc), road ``z_g`` (m)."""
+    z_s, z_u, v_s, v_u = x[0], x[1], x[2], x[3]
+    z_r = z_u - z_s
+    v_r = v_u - v_s
+    b = s.b
+    if p.k_gr is None:
+        rho = 1.0
+    else:
+        rho = GearMechanism.rho(s.k_gr if s.k_gr is not None else p.k_gr)
+    if p.curve is None:
+        damper = rho * rho * s.c * v_r
+    else:
+        damper = rho * p.curve(rho * v_r)
+    f_main = rho * rho * p.k * z_r + damper
+    if s.force is not None:
+        f_main = f_main + s.force
+    m11 = p.m_s + b + p.m_gr * rho * rho
+    m12 = -b + p.m_gr * rho * (1.0 - rho)
+    m22 = p.m_u + b + p.m_gr * (1.0 - rho) ** 2
+    f_tyre = p.k_t * (z_g - z_u)
+    out = np.empty_like(x)
+    out[0] = v_s
+    out[1] = v_u
+    br = p.branch
+    if br is None or not p.inertial_branch:
+        f_body = f_main
+        if br is not None:
+            y = x[4]
+            y_dot = (br["k1"] * (z_u - y) + br["c1"] * v_u - br["k2"] * (y - z_s)
+                     + br["c2"] * v_s) / (br["c1"] + br["c2"])
+            f_body = f_main + br["k2"] * (y - z_s) + br["c2"] * (y_dot - v_s)
+            out[4] = y_dot
+        f_wheel = f_tyre - f_body
+        det = m11 * m22 - m12 * m12
+        out[2] = (m22 * f_body - m12 * f_wheel) / det
+        out[3] = (m11 * f_wheel - m12 * f_body) / det
+        return out
+    y, v_y = x[4], x[5]
+    f1 = br["k1"] * (z_u - y) + br["c1"] * (v_u - v_y)
+    f2 = br["k2"] * (y - z_s) + br["c2"] * (v_y - v_s)
+    b1, b2 = br["b1"], br["b2"]
+    n = z_s.shape[0]
+    mass = np.empty((n, 3, 3))
+    mass[:, 0, 0] = m11 + b2
+    mass[:, 0, 1] = mass[:, 1, 0] = m12
+    mass[:, 0, 2] = mass[:, 2, 0] = -b2
+    mass[:, 1, 1] = m22 + b1
+    mass[:, 1, 2] = mass[:, 2, 1] = -b1
+    mass[:, 2, 2] = b1 + b2
+    force = np.stack([f_main + f2, f_tyre - f_main - f1, f1 - f2], axis=1)
+    acc = np.linalg.solve(mass, force[:, :, None])[:, :, 0]
+    out[2], out[3], out[5] = acc[:, 0], acc[:, 1], acc[:, 2]
+    out[4] = v_y
+    return out
+
+
+@dataclass(frozen=True)
+class QuarterCarResponse:
+    """Sampled time histories, shape (n_t, n_designs), SI units.
+
+    Attributes: t (s), z_s, z_u (m), v_s, v_u (m/s), a_s, a_u (m/s²), z_g (m),
+    c (N·s/m), b (kg) and force (N) held from each sample, k_t (N/m) per design.
+    """
+
+    t: np.ndarray
+    z_s: np.ndarray
+    z_u: np.ndarray
+    v_s: np.ndarray
+    v_u: np.ndarray
+    a_s: np.ndarray
+    a_u: np.ndarray
+    z_g: np.ndarray
+    c: np.ndarray
+    b: np.ndarray
+    force: np.ndarray
+    k_t: np.ndarray = field(repr=False)
+
+    @property
+    def tyre_load(self) -> np.ndarray:
+        """Dynamic tyre load k_t (z_g − z_u), N."""
+        return self.k_t * (self.z_g - self.z_u)
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """Suspension deflection z_u − z_s, m (positive in compression)."""
+        return self.z_u - self.z_s
+
+    def to_frame(self, design: int = 0):
+        """One design's histories as a pandas DataFrame with unit-suffixed columns."""
+        import pandas as pd
+
+        return pd.DataFrame({
+            "time_s": self.t, "z_s_m": self.z_s[:, design], "z_u_m": self.z_u[:, design],
+            "z_g_m": self.z_g[:, design], "a_s_m_s2": self.a_s[:, design],
+            "tyre_load_N": self.tyre_load[:, design], "deflection_m": self.deflection[:, design],
+            "c_N_s_m": self.c[:, design], "b_kg": self.b[:, design],
+            "force_N": self.force[:, design],
+        })
+
+
+def _grid(duration: float, dt: float) -> int:
+    if not (isinstance(dt, int | float) and dt > 0):
+        raise InputError("dt", dt, "must be a positive time step in s")
+    if not (isinstance(duration, int | float) and duration > 0):
+        raise InputError("duration", duration, "must be positive (s)")
+    steps = round(duration / dt)
+    if abs(steps * dt - duration) > 1e-9 * duration:
+        raise InputError("duration", duration, f"must be a whole number of steps dt = {dt}")
+    return steps
+
+
+def simulate_quarter_car(
+    car: QuarterCar,
+    road: Road,
+    *,
+    controller: Controller | None = None,
+    speed: float = 20.0,
+    duration: float = 5.0,
+    dt: float = 1e-3,
+) -> QuarterCarResponse:
+    """Simulate a batch of quarter cars over a road with the fixed-step DP5 solver.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        One design or a batch (array parameters).
+    road : Road
+        Profile z_g(x); the wheel is at x = speed·t.
+    controller : Controller, optional
+        Control law sampled every step; passive if omitted.
+    speed : float
+        Forward speed, m/s.
+    duration : float
+        Simulated time, s (a whole number of steps).
+    dt : float
+        Fixed step, s (the study: 1 ms).
+
+    Returns
+    -------
+    QuarterCarResponse
+        Samples at t = 0, dt, ..., duration.
+    """
+    controller = controller or Passive()
+    if controller.needs_gear and car.gear is None:
+        raise InputError("controller", controller.name, "needs a gear layout ([layout] gear)")
+    if not speed > 0:
+        raise InputError("speed", speed, "must be positive (m/s)")
+    steps = _grid(duration, dt)
+    road.check_covers(0.0, speed * duration)
+    p = _Arrays.of(car)
+    n = car.size
+    t = np.arange(steps + 1) * dt
+    stage_t = t[:-1, None] + DP5_C[None, :] * dt
+    z_g_stage = np.broadcast_to(np.asarray(road.elevation(speed * stage_t), dtype=float),
+                                stage_t.shape)
+    z_g_grid = np.append(z_g_stage[:, 0], road.elevation(speed * t[-1:]))
+    x = np.zeros((p.n_states, n))
+    rec = {name: np.empty((steps + 1, n)) for name in
+           ("z_s", "z_u", "v_s", "v_u", "a_s", "a_u", "c", "b", "force")}
+    a_prev = (np.zeros(n), np.zeros(n))
+    zero = np.zeros(n)
+    for i in range(steps + 1):
+        z_g = np.full(n, z_g_grid[i])
+        sample = Sample(t[i], x[0], x[1], x[2], x[3], z_g, a_prev[0], a_prev[1])
+        setting = controller.decide(sample, car)
+        dx = suspension_derivative(p, x, z_g, setting)
+        a_prev = (dx[2], dx[3])
+        for name, value in (("z_s", x[0]), ("z_u", x[1]), ("v_s", x[2]), ("v_u", x[3]),
+                            ("a_s", dx[2]), ("a_u", dx[3]), ("c", setting.c), ("b", setting.b),
+                            ("force", zero if setting.force is None else setting.force)):
+            rec[name][i] = value
+        if i == steps:
+            break
+        row = z_g_stage[i]
+        x = dp5_step(lambda st, xs, row=row, s=setting: suspension_derivative(
+            p, xs, np.full(n, row[st]), s), x, dt)
+    if not np.all(np.isfinite(x)):
+        raise SolverError("quarter-car simulation diverged (non-finite state); reduce dt")
+    z_g_all = np.broadcast_to(z_g_grid[:, None], (steps + 1, n)).copy()
+    return QuarterCarResponse(t=t, z_g=z_g_all, k_t=p.k_t, **rec)

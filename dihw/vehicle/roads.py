@@ -1,0 +1,293 @@
+"""Road profiles: steps, bumps, potholes, ISO 8608 random roads, sums of sinusoids, filtered noise.
+
+Every road is a profile z_g(x), m, over longitudinal distance x, m. A vehicle
+at speed V sees z_g(V t) at the front axle and z_g(V t − L) at the rear
+(wheelbase L), so rear wheels are delayed by L/V. :func:`wheel_inputs` turns
+a left and a right track into per-wheel arrays for a full car.
+
+ISO 8608 displacement PSD (one-sided, spatial): G_d(n) = G_d(n0) (n/n0)^(−w),
+n0 = 0.1 cycle/m, w = 2. Class geometric means G_d(n0) for A..H are
+16·4^i × 10⁻⁶ m³ (``convention="iso"``, the default); the source study used
+G_A = 4 × 10⁻⁶ m³ with the same factor 4 per class (``convention="study"``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+
+__all__ = [
+    "ISO_CLASSES",
+    "BumpRoad",
+    "FilteredNoiseRoad",
+    "MixedRoad",
+    "PotholeRoad",
+    "Road",
+    "SinusoidSumRoad",
+    "StepRoad",
+    "iso8608_psd",
+    "iso8608_road",
+    "iso_roughness",
+    "track_pair",
+    "wheel_inputs",
+]
+
+N0 = 0.1  # reference spatial frequency, cycle/m
+ISO_CLASSES = "ABCDEFGH"
+
+
+def iso_roughness(road_class: str, convention: str = "iso") -> float:
+    """G_d(n0), m³, of ISO 8608 class ``road_class`` ("A".."H").
+
+    ``convention="iso"``: the standard's geometric means (A = 16e-6 m³);
+    ``"study"``: the source study's A = 4e-6 m³, ×4 per class.
+    """
+    if not isinstance(road_class, str) or road_class.upper() not in ISO_CLASSES:
+        raise InputError("road_class", road_class, f"expected one of {list(ISO_CLASSES)}")
+    base = {"iso": 16e-6, "study": 4e-6}.get(convention)
+    if base is None:
+        raise InputError("convention", convention, "expected 'iso' or 'study'")
+    return base * 4.0 ** ISO_CLASSES.index(road_class.upper())
+
+
+def iso8608_psd(n: Any, roughness: float, waviness: float = 2.0) -> np.ndarray:
+    """One-sided displacement PSD G_d(n) = G_d(n0)(n/n0)^(−w), m³, at spatial frequency n (cycle/m)."""
+    return roughness * (np.asarray(n, dtype=float) / N0) ** (-waviness)
+
+
+class Road:
+    """Base class of road profiles; subclasses implement :meth:`elevation`."""
+
+    #: Distance range (m) over which the profile is defined.
+    extent: tuple[float, float] = (-np.inf, np.inf)
+
+    def elevation(self, x: Any) -> np.ndarray:  # pragma: no cover - abstract
+        """Road height z_g, m, at distance ``x``, m."""
+        raise NotImplementedError
+
+    def check_covers(self, x_min: float, x_max: float, field: str = "road") -> None:
+        """Raise InputError if the profile does not cover [x_min, x_max] (m)."""
+        lo, hi = self.extent
+        if x_min < lo - 1e-9 or x_max > hi + 1e-9:
+            raise InputError(field, f"{lo:g}..{hi:g} m",
+                             f"is shorter than the simulation, which needs {x_min:g}..{x_max:g} m")
+
+
+@dataclass(frozen=True)
+class StepRoad(Road):
+    """A step of ``height`` (m) at distance ``position`` (m); z_g = height for x >= position."""
+
+    height: float = 0.1
+    position: float = 0.0
+
+    def elevation(self, x: Any) -> np.ndarray:
+        return np.where(np.asarray(x, dtype=float) >= self.position, self.height, 0.0)
+
+
+@dataclass(frozen=True)
+class BumpRoad(Road):
+    """One-cosine bump: z_g = h/2 (1 − cos(2π (x − x0)/L)) for x0 <= x <= x0 + L (m)."""
+
+    height: float = 0.05
+    length: float = 0.5
+    position: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not self.length > 0:
+            raise InputError("road.length", self.length, "must be positive")
+
+    def elevation(self, x: Any) -> np.ndarray:
+        s = (np.asarray(x, dtype=float) - self.position) / self.length
+        inside = (s >= 0) & (s <= 1)
+        return np.where(inside, 0.5 * self.height * (1 - np.cos(2 * np.pi * s)), 0.0)
+
+
+@dataclass(frozen=True)
+class PotholeRoad(Road):
+    """Sharp-edged pothole of ``depth`` (m, > 0) and ``length`` (m) starting at ``position`` (m)."""
+
+    depth: float = 0.05
+    length: float = 0.3
+    position: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not self.length > 0:
+            raise InputError("road.length", self.length, "must be positive")
+        if not self.depth > 0:
+            raise InputError("road.depth", self.depth, "must be positive (a depth below the road)")
+
+    def elevation(self, x: Any) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return np.where((x >= self.position) & (x <= self.position + self.length), -self.depth, 0.0)
+
+
+@dataclass(frozen=True)
+class SinusoidSumRoad(Road):
+    """z_g(x) = Σ a_i cos(2π n_i x + φ_i): n_i cycle/m, a_i m, φ_i rad."""
+
+    wavenumbers: np.ndarray
+    amplitudes: np.ndarray
+    phases: np.ndarray
+
+    def elevation(self, x: Any) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        flat = x.ravel()
+        out = np.empty_like(flat)
+        omega = 2 * np.pi * self.wavenumbers
+        step = max(1, 2_000_000 // max(1, omega.size))  # bound the temporary matrix
+        for i in range(0, flat.size, step):
+            arg = np.multiply.outer(flat[i:i + step], omega) + self.phases
+            out[i:i + step] = np.cos(arg) @ self.amplitudes
+        return out.reshape(x.shape)
+
+    def variance(self) -> float:
+        """Exact mean-square height, m²: Σ a_i²/2."""
+        return float(np.sum(self.amplitudes**2) / 2)
+
+
+def iso8608_road(
+    road_class: str = "A",
+    *,
+    convention: str = "iso",
+    n_min: float = 0.01,
+    n_max: float = 10.0,
+    count: int = 2000,
+    seed: int = 0,
+    jitter: bool = True,
+    waviness: float = 2.0,
+) -> SinusoidSumRoad:
+    """Random ISO 8608 road as a sum of sinusoids with amplitudes √(2 G_d(n_i) Δn).
+
+    Parameters
+    ----------
+    road_class : str
+        "A".."H".
+    convention : str
+        "iso" (geometric class means, default) or "study" (G_A = 4e-6 m³).
+    n_min, n_max : float
+        Spatial-frequency band, cycle/m.
+    count : int
+        Number of sinusoids (uniform bands of width Δn).
+    seed : int
+        Seed of the numpy Generator for phases (and jitter): same seed, same road.
+    jitter : bool
+        Place each sinusoid at a random point of its band (the profile is then
+        not periodic with period 1/Δn).
+    waviness : float
+        PSD exponent w.
+    """
+    if not (0 < n_min < n_max):
+        raise InputError("n_min", n_min, f"must satisfy 0 < n_min < n_max = {n_max}")
+    if int(count) < 1:
+        raise InputError("count", count, "must be a positive integer")
+    rng = np.random.default_rng(seed)
+    dn = (n_max - n_min) / count
+    offset = rng.uniform(0, 1, count) if jitter else np.full(count, 0.5)
+    n = n_min + (np.arange(count) + offset) * dn
+    amp = np.sqrt(2 * iso8608_psd(n, iso_roughness(road_class, convention), waviness) * dn)
+    return SinusoidSumRoad(n, amp, rng.uniform(0, 2 * np.pi, count))
+
+
+@dataclass(frozen=True)
+class FilteredNoiseRoad(Road):
+    """First-order filtered white noise on a distance grid, linearly interpolated between points.
+
+    dz/dx = −2π n_c z + √(2π² n0² G_d(n0)) ξ(x), with ξ unit white noise in
+    distance: the ISO 8608 (w = 2) slope intensity above n_c. Generated with
+    the exact discrete (AR(1)) update on spacing ``dx`` from ``start`` to
+    ``start + length``.
+    """
+
+    roughness: float
+    length: float
+    n_c: float = 0.01
+    dx: float = 0.01
+    start: float = -5.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("roughness", "length", "n_c", "dx"):
+            if not getattr(self, name) > 0:
+                raise InputError(f"road.{name}", getattr(self, name), "must be positive")
+        a = 2 * np.pi * self.n_c
+        intensity = 2 * np.pi**2 * N0**2 * self.roughness
+        count = int(np.ceil(self.length / self.dx)) + 1
+        rng = np.random.default_rng(self.seed)
+        phi = np.exp(-a * self.dx)
+        sd = np.sqrt(intensity * (1 - phi**2) / (2 * a))
+        from scipy.signal import lfilter
+
+        z0 = rng.normal(0.0, np.sqrt(intensity / (2 * a)))  # start in the stationary state
+        noise = rng.normal(0.0, sd, count)
+        noise[0] = z0
+        object.__setattr__(self, "_z", lfilter([1.0], [1.0, -phi], noise))
+        object.__setattr__(self, "extent", (self.start, self.start + (count - 1) * self.dx))
+
+    def elevation(self, x: Any) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        self.check_covers(float(np.min(x)), float(np.max(x)))
+        grid = self.start + self.dx * np.arange(self._z.size)
+        return np.interp(x, grid, self._z)
+
+
+@dataclass(frozen=True)
+class MixedRoad(Road):
+    """Weighted sum of roads: z = Σ w_i z_i(x) (used for partly correlated tracks)."""
+
+    roads: tuple[Road, ...]
+    weights: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        lo = max(r.extent[0] for r in self.roads)
+        hi = min(r.extent[1] for r in self.roads)
+        object.__setattr__(self, "extent", (lo, hi))
+
+    def elevation(self, x: Any) -> np.ndarray:
+        return sum(w * r.elevation(x) for r, w in zip(self.roads, self.weights, strict=True))
+
+
+def track_pair(make_track, correlation: float = 0.0, seed: int = 0) -> tuple[Road, Road]:
+    """Left and right tracks with correlation coefficient ``correlation`` in [0, 1].
+
+    ``make_track(seed)`` builds one track (for example ``lambda s: iso8608_road("B", seed=s)``).
+    Right = ρ·left + √(1 − ρ²)·independent, which keeps the PSD and gives
+    correlation ρ; ρ = 1 is the same profile on both sides, ρ = 0 independent.
+    """
+    if not 0.0 <= correlation <= 1.0:
+        raise InputError("correlation", correlation, "must lie in [0, 1]")
+    left = make_track(seed)
+    if correlation == 1.0:
+        return left, left
+    other = make_track(seed + 1_000_003)
+    if correlation == 0.0:
+        return left, other
+    return left, MixedRoad((left, other), (correlation, float(np.sqrt(1 - correlation**2))))
+
+
+def wheel_inputs(
+    left: Road, right: Road, t: Any, speed: float, wheelbase: float
+) -> np.ndarray:
+    """Road heights under the four wheels, m, shape (4, len(t)): FL, FR, RL, RR.
+
+    Front wheels are at x = V t, rear wheels at x = V t − L (delayed by L/V).
+
+    Raises
+    ------
+    InputError
+        If speed or wheelbase are not positive, or a track is shorter than needed.
+    """
+    if not speed > 0:
+        raise InputError("speed", speed, "must be positive")
+    if not wheelbase > 0:
+        raise InputError("wheelbase", wheelbase, "must be positive")
+    t = np.asarray(t, dtype=float)
+    x_front = speed * t
+    x_rear = x_front - wheelbase
+    for name, track in (("left", left), ("right", right)):
+        track.check_covers(float(np.min(x_rear)), float(np.max(x_front)), f"road.{name}")
+    return np.stack([left.elevation(x_front), right.elevation(x_front),
+                     left.elevation(x_rear), right.elevation(x_rear)])
