@@ -1,1 +1,2 @@
-"""Vehicle models: quarter car with inerter layouts and controllers, roads, metrics, exact answers."""
+"""Vehicle models: quarter car with inerter layouts and controllers, roads, metrics,
+exact answers and Pareto fronts."""

@@ -71,7 +71,8 @@ class ForceVelocityTable:
     @property
     def linearised_damping(self) -> float:
         """Slope dF/dv at v = 0, N·s/m (the small-motion equivalent linear damper)."""
-        return float(np.interp(0.0, self.velocity[1:], np.diff(self.force) / np.diff(self.velocity)))
+        slopes = np.diff(self.force) / np.diff(self.velocity)
+        return float(np.interp(0.0, self.velocity[1:], slopes))
 
     @classmethod
     def linear(cls, c: float, v_max: float = 2.0) -> ForceVelocityTable:

@@ -28,7 +28,9 @@ __all__ = [
 ]
 
 
-def as_batch(value: Any, name: str, *, positive: bool = False, allow_zero: bool = True) -> np.ndarray:
+def as_batch(
+    value: Any, name: str, *, positive: bool = False, allow_zero: bool = True
+) -> np.ndarray:
     """Check a scalar or 1-D array of finite numbers and return it as a 1-D float array.
 
     Parameters
@@ -100,8 +102,10 @@ class SeriesBranch:
             raise InputError("branch", "springs only",
                              "an internal node joined by springs alone is one equivalent spring; "
                              "give c1, c2, b1 or b2")
-        if np.any((self.k1 + self.c1 + self.b1) == 0) or np.any((self.k2 + self.c2 + self.b2) == 0):
-            raise InputError("branch", "empty group", "each group needs a spring, damper or inerter")
+        empty1 = (self.k1 + self.c1 + self.b1) == 0
+        if np.any(empty1) or np.any((self.k2 + self.c2 + self.b2) == 0):
+            raise InputError("branch", "empty group",
+                             "each group needs a spring, damper or inerter")
 
     @property
     def inertial(self) -> bool:
@@ -215,5 +219,8 @@ def critical_stiffness(m_s: float, m_u: float, k_t: float) -> float:
 
 
 def ride_optimal_damping(k: float, m_s: float, m_u: float, k_t: float) -> float:
-    """Damping k √((m_s + m_u)/k_t), N·s/m, minimising RMS body acceleration (b = 0, white road velocity)."""
+    """Damping k √((m_s + m_u)/k_t), N·s/m, minimising RMS body acceleration.
+
+    Valid for b = 0 under white-noise road velocity.
+    """
     return k * np.sqrt((m_s + m_u) / k_t)

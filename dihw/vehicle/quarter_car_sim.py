@@ -23,6 +23,7 @@ from dihw.vehicle.roads import Road
 __all__ = ["QuarterCarResponse", "simulate_quarter_car", "suspension_derivative"]
 
 
+
 @dataclass(frozen=True)
 class _Arrays:
     """Car parameters broadcast to the batch (built once per simulation)."""
@@ -160,6 +161,12 @@ class QuarterCarResponse:
         })
 
 
+def _stage_heights(road: Road, speed: float, dt: float, steps: int) -> np.ndarray:
+    """Road heights at the six DP5 stage times of every step, shape (steps, 6), m."""
+    cols = [road.sample_uniform(speed * c * dt, speed * dt, steps) for c in DP5_C]
+    return np.stack([np.broadcast_to(np.asarray(c, dtype=float), (steps,)) for c in cols], axis=1)
+
+
 def _grid(duration: float, dt: float) -> int:
     if not (isinstance(dt, int | float) and dt > 0):
         raise InputError("dt", dt, "must be a positive time step in s")
@@ -212,9 +219,8 @@ def simulate_quarter_car(
     p = _Arrays.of(car)
     n = car.size
     t = np.arange(steps + 1) * dt
-    stage_t = t[:-1, None] + DP5_C[None, :] * dt
-    z_g_stage = np.broadcast_to(np.asarray(road.elevation(speed * stage_t), dtype=float),
-                                stage_t.shape)
+    stage_z = _stage_heights(road, speed, dt, steps)
+    z_g_stage = stage_z
     z_g_grid = np.append(z_g_stage[:, 0], road.elevation(speed * t[-1:]))
     x = np.zeros((p.n_states, n))
     rec = {name: np.empty((steps + 1, n)) for name in

@@ -55,7 +55,7 @@ def iso_roughness(road_class: str, convention: str = "iso") -> float:
 
 
 def iso8608_psd(n: Any, roughness: float, waviness: float = 2.0) -> np.ndarray:
-    """One-sided displacement PSD G_d(n) = G_d(n0)(n/n0)^(−w), m³, at spatial frequency n (cycle/m)."""
+    """One-sided displacement PSD G_d(n) = G_d(n0)(n/n0)^(−w), m³, at n (cycle/m)."""
     return roughness * (np.asarray(n, dtype=float) / N0) ** (-waviness)
 
 
@@ -68,6 +68,10 @@ class Road:
     def elevation(self, x: Any) -> np.ndarray:  # pragma: no cover - abstract
         """Road height z_g, m, at distance ``x``, m."""
         raise NotImplementedError
+
+    def sample_uniform(self, x0: float, dx: float, count: int) -> np.ndarray:
+        """Heights, m, at x0 + dx·j for j = 0..count−1 (subclasses may do this faster)."""
+        return self.elevation(x0 + dx * np.arange(count))
 
     def check_covers(self, x_min: float, x_max: float, field: str = "road") -> None:
         """Raise InputError if the profile does not cover [x_min, x_max] (m)."""
@@ -143,6 +147,22 @@ class SinusoidSumRoad(Road):
             arg = np.multiply.outer(flat[i:i + step], omega) + self.phases
             out[i:i + step] = np.cos(arg) @ self.amplitudes
         return out.reshape(x.shape)
+
+    def sample_uniform(self, x0: float, dx: float, count: int, block: int = 1024) -> np.ndarray:
+        """Heights at x0 + dx·j, j < count, via one complex matrix product (no per-point cos).
+
+        z(x0 + dx(b·m + i)) = Re Σ_k [a_k e^{iφ_k} e^{iω_k x0} r_k^{b m}] r_k^i with
+        r_k = e^{iω_k dx}: a (m × K) by (K × blocks) product.
+        """
+        omega = 2 * np.pi * self.wavenumbers
+        m = int(min(block, count))
+        blocks = -(-count // m)
+        inner = np.exp(1j * np.multiply.outer(dx * np.arange(m), omega))  # (m, K)
+        start = x0 + dx * m * np.arange(blocks)
+        outer = (self.amplitudes * np.exp(1j * (np.multiply.outer(start, omega)
+                                                + self.phases))).T  # (K, blocks)
+        z = (inner @ outer).real.T.ravel()
+        return z[:count]
 
     def variance(self) -> float:
         """Exact mean-square height, m²: Σ a_i²/2."""
@@ -248,6 +268,10 @@ class MixedRoad(Road):
 
     def elevation(self, x: Any) -> np.ndarray:
         return sum(w * r.elevation(x) for r, w in zip(self.roads, self.weights, strict=True))
+
+    def sample_uniform(self, x0: float, dx: float, count: int) -> np.ndarray:
+        return sum(w * r.sample_uniform(x0, dx, count)
+                   for r, w in zip(self.roads, self.weights, strict=True))
 
 
 def track_pair(make_track, correlation: float = 0.0, seed: int = 0) -> tuple[Road, Road]:

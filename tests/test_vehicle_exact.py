@@ -1,0 +1,117 @@
+"""Exact linear answers: closed forms, Lyapunov against scipy, engine against exact responses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_continuous_lyapunov
+from scipy.optimize import minimize_scalar
+
+from dihw.vehicle.linear import (
+    linear_model,
+    road_velocity_intensity,
+    stationary_rms,
+    step_response,
+    transfer_function,
+)
+from dihw.vehicle.parameters import (
+    GearMechanism,
+    QuarterCar,
+    SeriesBranch,
+    critical_stiffness,
+    ride_optimal_damping,
+)
+from dihw.vehicle.quarter_car_sim import simulate_quarter_car
+from dihw.vehicle.roads import StepRoad
+
+LAYOUTS = {
+    "parallel": QuarterCar(b=6.0),
+    "series_damper_inerter": QuarterCar(c=500.0, branch=SeriesBranch(c1=1000.0, b2=10.0)),
+    "series_spring_inerter": QuarterCar(branch=SeriesBranch(k1=8000.0, b2=20.0)),
+    "damper_inerter_series_spring": QuarterCar(
+        c=800.0, branch=SeriesBranch(c1=1000.0, b1=5.0, k2=40000.0)),
+    "spring_damper_series_inerter": QuarterCar(
+        c=800.0, branch=SeriesBranch(k1=5000.0, c1=1000.0, b2=8.0)),
+    "maxwell_damper": QuarterCar(c=500.0, branch=SeriesBranch(c1=2000.0, k2=30000.0)),
+    "gear": QuarterCar(gear=GearMechanism(k_gr=3.0, m_gr=2.0)),
+}
+
+
+def test_critical_stiffness_value():
+    assert critical_stiffness(317.5, 45.4, 192000.0) == pytest.approx(94497.5, abs=0.05)
+
+
+@pytest.mark.parametrize("c", [500.0, 1500.0, 4000.0])
+def test_tyre_load_slope_in_b_changes_sign_at_critical_stiffness(c):
+    kc = critical_stiffness(317.5, 45.4, 192000.0)
+    slopes = []
+    for k in (0.99 * kc, 1.01 * kc):
+        r = stationary_rms(QuarterCar(k=k, c=c, b=[0.0, 1e-3]), road_class="A")["rms_tyre_load"]
+        slopes.append((r[1] - r[0]) / 1e-3)
+    assert slopes[0] > 0 > slopes[1]
+    # and this car (k = 22 kN/m, below it): any small parallel inertance raises tyre load
+    r = stationary_rms(QuarterCar(c=c, b=[0.0, 1e-3]), road_class="A")["rms_tyre_load"]
+    assert r[1] > r[0]
+
+
+def test_ride_optimal_damping_closed_form():
+    def f(c):
+        return stationary_rms(QuarterCar(c=c), road_class="A")["rms_acceleration"][0]
+
+    best = minimize_scalar(f, bounds=(100.0, 5000.0), method="bounded",
+                           options={"xatol": 1e-3}).x
+    assert best == pytest.approx(ride_optimal_damping(22000.0, 317.5, 45.4, 192000.0), rel=1e-5)
+
+
+@pytest.mark.parametrize("name", list(LAYOUTS))
+def test_lyapunov_matches_scipy(name):
+    car = LAYOUTS[name]
+    lin = linear_model(car)
+    w = road_velocity_intensity(16e-6, 20.0)
+    p = solve_continuous_lyapunov(lin.a[0], -w * np.outer(lin.b[0], lin.b[0]))
+    got = stationary_rms(car, roughness=16e-6, speed=20.0)
+    assert got["rms_acceleration"][0] == pytest.approx(
+        np.sqrt(lin.acceleration[0] @ p @ lin.acceleration[0]), rel=1e-9)
+    assert got["rms_tyre_load"][0] == pytest.approx(
+        np.sqrt(lin.tyre_load[0] @ p @ lin.tyre_load[0]), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", list(LAYOUTS))
+def test_lyapunov_matches_frequency_integral(name):
+    # σ² = W ∫ |H_v(f)|² df over all f (two-sided), H_v the response to road velocity
+    car = LAYOUTS[name]
+    f = np.linspace(1e-4, 400.0, 400_001)
+    h_disp = transfer_function(car, f, "acceleration")[0]
+    h_vel = h_disp / (2j * np.pi * f)
+    w = road_velocity_intensity(16e-6, 20.0)
+    var = w * 2 * np.trapezoid(np.abs(h_vel) ** 2, f)
+    exact = stationary_rms(car, roughness=16e-6)["rms_acceleration"][0]
+    assert np.sqrt(var) == pytest.approx(exact, rel=2e-3)  # tail above 400 Hz left out
+
+
+@pytest.mark.parametrize("name", list(LAYOUTS))
+def test_dp5_engine_matches_exact_step_response(name):
+    car = LAYOUTS[name]
+    r = simulate_quarter_car(car, StepRoad(0.1), duration=1.0)
+    exact = step_response(car, r.t, 0.1)
+    np.testing.assert_allclose(r.z_s, exact["z_s"], atol=1e-10)
+    np.testing.assert_allclose(r.a_s, exact["a_s"], atol=1e-6)  # a_s up to ~10 m/s²
+    np.testing.assert_allclose(r.tyre_load, exact["tyre_load"], atol=1e-3)  # N of ~19 kN
+
+
+def test_transfer_function_static_gain_and_hop_resonance():
+    car = QuarterCar()
+    h = transfer_function(car, [1e-6], "body")[0, 0]
+    assert abs(h) == pytest.approx(1.0, abs=1e-9)  # the body follows a slow road
+    f = np.linspace(5, 20, 3001)
+    tyre = np.abs(transfer_function(car, f, "tyre_load")[0])
+    hop = np.sqrt((22000 + 192000) / 45.4) / (2 * np.pi)
+    assert f[np.argmax(tyre)] == pytest.approx(hop, rel=0.06)
+
+
+def test_study_random_road_b6_lower_acceleration():
+    # study: class A (its G), b = 6 kg about 2.1 % lower RMS acceleration than b = 0
+    r = stationary_rms(QuarterCar(b=[0.0, 6.0]), road_class="A", convention="study")
+    drop = 1 - r["rms_acceleration"][1] / r["rms_acceleration"][0]
+    assert drop == pytest.approx(0.021, abs=0.002)
+    assert r["rms_tyre_load"][0] == pytest.approx(101.6, rel=0.03)
