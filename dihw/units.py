@@ -39,6 +39,7 @@ DIMENSIONS: dict[str, str] = {
     "current_density": "A/m^2",
     "area": "m^2",
     "frequency": "Hz",
+    "spatial_frequency": "1/m",
     "ratio": "rad/m",
     "volume_per_angle": "m^3/rad",
     "temperature_coefficient": "1/K",

@@ -1,0 +1,215 @@
+"""Vehicle design files (TOML): quarter car, layout, controller, road and simulation settings.
+
+``[quarter_car]`` holds m_s, m_u, k, c, k_t, b (SI numbers or unit strings);
+optional ``[layout]`` (type = "parallel" | "series" | "gear", with k1..b2 or
+k_gr, m_gr, and ``damper_curve`` = a CSV path relative to the file),
+``[controller]`` (name and its parameters), ``[road]`` and ``[simulation]``.
+``[full_car]`` (read by :func:`load_full_car`) holds the 7/10-DOF parameters.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydantic import ConfigDict, Field
+
+from dihw.errors import InputError
+from dihw.io.schema import FrozenModel, Quantity, validate
+from dihw.io.toml_file import load_toml
+from dihw.units import to_si
+from dihw.vehicle.damper_curve import read_force_velocity_csv
+from dihw.vehicle.parameters import GearMechanism, QuarterCar, SeriesBranch
+from dihw.vehicle.roads import (
+    BumpRoad,
+    FilteredNoiseRoad,
+    PotholeRoad,
+    Road,
+    StepRoad,
+    iso8608_road,
+    iso_roughness,
+)
+
+__all__ = [
+    "FullCarParameters",
+    "QuarterCarDesign",
+    "VehicleDesign",
+    "build_road",
+    "load_full_car",
+    "load_vehicle_design",
+]
+
+Mass = Quantity("mass")
+Stiffness = Quantity("stiffness")
+Damping = Quantity("damping")
+Length = Quantity("length")
+
+
+class QuarterCarDesign(FrozenModel):
+    """``[quarter_car]`` table."""
+
+    m_s: Mass = Field(gt=0)
+    m_u: Mass = Field(gt=0)
+    k: Stiffness = Field(ge=0)
+    c: Damping = Field(ge=0)
+    k_t: Stiffness = Field(gt=0)
+    b: Mass = Field(default=0.0, ge=0)
+
+
+class LayoutDesign(FrozenModel):
+    """``[layout]`` table."""
+
+    type: str = "parallel"
+    k1: Stiffness = 0.0
+    c1: Damping = 0.0
+    b1: Mass = 0.0
+    k2: Stiffness = 0.0
+    c2: Damping = 0.0
+    b2: Mass = 0.0
+    k_gr: Quantity("dimensionless") = 2.0
+    m_gr: Mass = 0.0
+    damper_curve: str | None = None
+
+
+class SimulationDesign(FrozenModel):
+    """``[simulation]`` table."""
+
+    duration: Quantity("time") = Field(default=5.0, gt=0)
+    dt: Quantity("time") = Field(default=1e-3, gt=0)
+    speed: Quantity("velocity") = Field(default=20.0, gt=0)
+
+
+class FullCarParameters(FrozenModel):
+    """``[full_car]`` table (7-DOF ride / 10-DOF handling models), SI after parsing."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    m_s: Mass = Field(gt=0)
+    I_x: Quantity("inertia") = Field(gt=0)
+    I_y: Quantity("inertia") = Field(gt=0)
+    I_z: Quantity("inertia") = Field(gt=0)
+    m_uf: Mass = Field(gt=0)
+    m_ur: Mass = Field(gt=0)
+    k_f: Stiffness = Field(ge=0)
+    k_r: Stiffness = Field(ge=0)
+    c_f: Damping = Field(ge=0)
+    c_r: Damping = Field(ge=0)
+    k_t: Stiffness = Field(gt=0)
+    half_track: Length | None = Field(default=None, gt=0)
+    t_f: Length | None = Field(default=None, gt=0)
+    t_r: Length | None = Field(default=None, gt=0)
+    l_f: Length = Field(gt=0)
+    l_r: Length = Field(gt=0)
+    b_f: Mass = Field(default=0.0, ge=0)
+    b_r: Mass = Field(default=0.0, ge=0)
+
+
+@dataclass(frozen=True)
+class VehicleDesign:
+    """A loaded quarter-car design: the car, controller spec, road and simulation settings."""
+
+    car: QuarterCar
+    controller: dict[str, Any]
+    road: dict[str, Any]
+    simulation: SimulationDesign
+    path: str | None = None
+
+
+def build_car(data: dict[str, Any], layout: dict[str, Any] | None = None,
+              base: str | os.PathLike[str] | None = None, where: str = "") -> QuarterCar:
+    """QuarterCar from a ``[quarter_car]`` mapping and an optional ``[layout]`` mapping."""
+    qc = validate(QuarterCarDesign, data, f"{where}quarter_car")
+    lay = validate(LayoutDesign, layout or {}, f"{where}layout")
+    kwargs: dict[str, Any] = dict(qc.model_dump())
+    if lay.type == "series":
+        kwargs["branch"] = SeriesBranch(lay.k1, lay.c1, lay.b1, lay.k2, lay.c2, lay.b2)
+    elif lay.type == "gear":
+        kwargs["gear"] = GearMechanism(lay.k_gr, lay.m_gr)
+    elif lay.type != "parallel":
+        raise InputError(f"{where}layout.type", lay.type, "expected 'parallel', 'series' or 'gear'")
+    if lay.damper_curve:
+        csv = Path(lay.damper_curve)
+        if base is not None and not csv.is_absolute():
+            csv = Path(base).parent / csv
+        kwargs["damper_curve"] = read_force_velocity_csv(csv)
+    return QuarterCar(**kwargs)
+
+
+def load_vehicle_design(path: str | os.PathLike[str]) -> VehicleDesign:
+    """Read a quarter-car design TOML file (see the module doc).
+
+    Raises
+    ------
+    InputError
+        For a missing table, an unknown key, a bad value or unit (names the field).
+    """
+    data = load_toml(path)
+    where = f"{os.fspath(path)}:"
+    known = {"quarter_car", "layout", "controller", "road", "simulation"}
+    for key in data:
+        if key not in known:
+            raise InputError(f"{where}{key}", data[key], f"unknown table; expected {sorted(known)}")
+    if "quarter_car" not in data:
+        raise InputError(f"{where}quarter_car", None, "table is required")
+    car = build_car(data["quarter_car"], data.get("layout"), path, where)
+    sim = validate(SimulationDesign, data.get("simulation", {}), f"{where}simulation")
+    controller = dict(data.get("controller", {"name": "passive"}))
+    return VehicleDesign(car, controller, dict(data.get("road", {"type": "step"})), sim,
+                         os.fspath(path))
+
+
+def load_full_car(path: str | os.PathLike[str]) -> FullCarParameters:
+    """Read the ``[full_car]`` table of a design file into SI values."""
+    data = load_toml(path)
+    if "full_car" not in data:
+        raise InputError(f"{os.fspath(path)}:full_car", None, "table is required")
+    return validate(FullCarParameters, data["full_car"], f"{os.fspath(path)}:full_car")
+
+
+_ROAD_KEYS = {
+    "step": {"height": "length", "position": "length"},
+    "bump": {"height": "length", "length": "length", "position": "length"},
+    "pothole": {"depth": "length", "length": "length", "position": "length"},
+    "iso": {"n_min": "spatial_frequency", "n_max": "spatial_frequency"},
+    "noise": {"length": "length", "n_c": "spatial_frequency", "dx": "length", "start": "length"},
+}
+
+
+def build_road(spec: dict[str, Any], *, speed: float = 20.0, duration: float = 5.0) -> Road:
+    """Road from a ``[road]`` mapping: type = step | bump | pothole | iso | noise.
+
+    ``iso``: class ("A".."H"), convention ("iso" | "study"), count, seed, n_min, n_max
+    (cycle/m). ``noise``: class, convention, seed, n_c (cycle/m), dx (m),
+    length (m; default speed × duration + 10 m).
+    """
+    spec = dict(spec)
+    kind = spec.pop("type", "step")
+    if kind not in _ROAD_KEYS:
+        raise InputError("road.type", kind, f"expected one of {sorted(_ROAD_KEYS)}")
+    extra = {"class", "convention", "count", "seed"} if kind in ("iso", "noise") else set()
+    values: dict[str, Any] = {}
+    for key, value in spec.items():
+        if key in _ROAD_KEYS[kind]:
+            values[key] = to_si(value, _ROAD_KEYS[kind][key], f"road.{key}")
+        elif key in extra:
+            values[key] = value
+        else:
+            allowed = sorted({*_ROAD_KEYS[kind], *extra})
+            raise InputError(f"road.{key}", value, f"unknown for a {kind} road; expected {allowed}")
+    if kind == "step":
+        return StepRoad(**values)
+    if kind == "bump":
+        return BumpRoad(**values)
+    if kind == "pothole":
+        return PotholeRoad(**values)
+    road_class = values.pop("class", "A")
+    convention = values.pop("convention", "iso")
+    seed = int(values.pop("seed", 0))
+    if kind == "iso":
+        return iso8608_road(road_class, convention=convention, seed=seed,
+                            count=int(values.pop("count", 2000)), **values)
+    values.setdefault("length", speed * duration + 10.0)
+    values.pop("count", None)
+    return FilteredNoiseRoad(iso_roughness(road_class, convention), seed=seed, **values)
