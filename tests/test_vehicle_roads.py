@@ -106,7 +106,7 @@ def test_road_shorter_than_simulation_is_one_clear_error():
     from dihw.vehicle.quarter_car_sim import simulate_quarter_car
 
     short = FilteredNoiseRoad(16e-6, length=50.0, start=0.0)
-    with pytest.raises(InputError, match="road = '0..50 m': is shorter than the simulation"):
+    with pytest.raises(InputError, match=r"road = '0\.\.50 m': is shorter than the simulation"):
         simulate_quarter_car(QuarterCar(), short, speed=20.0, duration=5.0)
-    with pytest.raises(InputError, match="road.left"):
+    with pytest.raises(InputError, match=r"road\.left"):
         wheel_inputs(short, short, np.arange(0, 1, 0.01), speed=20.0, wheelbase=2.76)
