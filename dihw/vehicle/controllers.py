@@ -95,6 +95,21 @@ class Controller:
     #: True when the law changes the gear ratio (needs a gear layout).
     needs_gear = False
 
+    @property
+    def size(self) -> int:
+        """Number of designs its per-design parameters describe (1 for scalars)."""
+        from dataclasses import fields, is_dataclass
+
+        if not is_dataclass(self):
+            return 1
+        sizes = [1]
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, np.ndarray | list | tuple):
+                arr = np.asarray(value)
+                sizes.append(arr.shape[0] if f.name == "gains" and arr.ndim == 2 else arr.size)
+        return max(sizes)
+
     def decide(self, s: Sample, car: QuarterCar) -> Setting:
         """Setting for the step starting at sample ``s``."""
         n = s.z_s.shape

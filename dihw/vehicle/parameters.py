@@ -204,6 +204,15 @@ class QuarterCar:
         """Parameter ``name`` (``"k"``, ``"branch.c1"``, ...) as an array of length :attr:`size`."""
         return np.broadcast_to(self._arrays()[name], (self.size,)).astype(float)
 
+    def expanded(self, size: int) -> QuarterCar:
+        """This car repeated to a batch of ``size`` designs (a batch must already match)."""
+        if size == self.size:
+            return self
+        if self.size != 1:
+            raise InputError("batch", [self.size, size], "car and controller batch sizes differ")
+        rep = {n: np.full(size, getattr(self, n)[0]) for n in ("m_s", "m_u", "k", "c", "k_t", "b")}
+        return replace(self, **rep)
+
     def with_(self, **changes: Any) -> QuarterCar:
         """A copy with some fields replaced (validated again)."""
         return replace(self, **changes)

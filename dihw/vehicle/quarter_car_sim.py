@@ -216,6 +216,7 @@ def simulate_quarter_car(
         raise InputError("speed", speed, "must be positive (m/s)")
     steps = _grid(duration, dt)
     road.check_covers(0.0, speed * duration)
+    car = car.expanded(max(car.size, controller.size))
     p = _Arrays.of(car)
     n = car.size
     t = np.arange(steps + 1) * dt

@@ -149,6 +149,7 @@ def switching_metrics(
     if not speed > 0:
         raise InputError("speed", speed, "must be positive (m/s)")
     road.check_covers(0.0, speed * duration)
+    car = car.expanded(max(car.size, controller.size))
     code, values = _law(controller, car)
     n = car.size
     phi, gam, rows, feed = _mode_matrices(car, values, dt)
