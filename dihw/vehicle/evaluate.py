@@ -1,0 +1,186 @@
+"""Evaluate a design file over a batch of parameter values, with the fastest exact engine.
+
+Parameter names: a ``[quarter_car]`` key (m_s, m_u, k, c, k_t, b), a
+``[layout]`` key (k1 ... b2, k_gr, m_gr) or a controller parameter (c_min,
+c_max, b_on, a, c_sky, ...); a prefix ``quarter_car.``, ``layout.`` or
+``controller.`` makes the choice explicit. Engine choice:
+
+* ``exact=True``: stationary RMS from the Lyapunov equation (passive linear
+  car, ISO road);
+* a two-state law on the parallel layout: :func:`~dihw.vehicle.switching_batch.switching_metrics`;
+* anything else: the general batch engine, in chunks.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.vehicle.controllers import Controller, make_controller
+from dihw.vehicle.design_file import LayoutDesign, VehicleDesign, build_road
+from dihw.vehicle.linear import stationary_rms
+from dihw.vehicle.metrics import STEP_METRICS, response_metrics
+from dihw.vehicle.parameters import QuarterCar
+from dihw.vehicle.quarter_car_sim import simulate_quarter_car
+from dihw.vehicle.switching_batch import _law, switching_metrics
+
+__all__ = ["METRICS", "build_batch", "evaluate_design"]
+
+METRICS = ("rms_acceleration", "rms_tyre_load", "rms_deflection", *STEP_METRICS)
+CAR_KEYS = ("m_s", "m_u", "k", "c", "k_t", "b")
+LAYOUT_KEYS = tuple(k for k in LayoutDesign.model_fields if k not in ("type", "damper_curve"))
+
+
+def _split(values: dict[str, Any]) -> tuple[dict, dict, dict]:
+    car, layout, ctl = {}, {}, {}
+    for name, value in values.items():
+        prefix, _, key = name.rpartition(".")
+        if prefix == "quarter_car" or (not prefix and key in CAR_KEYS):
+            car[key] = value
+        elif prefix == "layout" or (not prefix and key in LAYOUT_KEYS):
+            layout[key] = value
+        elif prefix in ("controller", ""):
+            ctl[key] = value
+        else:
+            raise InputError("parameter", name, "unknown prefix; use quarter_car., layout. or "
+                             "controller.")
+    return car, layout, ctl
+
+
+def build_batch(design: VehicleDesign, values: dict[str, Any] | None = None
+                ) -> tuple[QuarterCar, Controller]:
+    """Car and controller of ``design`` with some parameters replaced by per-design arrays."""
+    car_v, layout_v, ctl_v = _split(values or {})
+    car = design.car
+    if car_v or layout_v:
+        base = {k: float(getattr(car, k)[0]) for k in CAR_KEYS} if car.size == 1 else {}
+        if car.size != 1:
+            raise InputError("design", car.size, "batched overrides need a single-design file")
+        layout = _layout_of(car)
+        layout.update({k: v for k, v in layout_v.items()})
+        if layout_v and layout.get("type") == "parallel":
+            layout["type"] = "gear" if {"k_gr", "m_gr"} & set(layout_v) else "series"
+        merged = base | car_v
+        car = _car_with_arrays(merged, layout, design.car.damper_curve)
+    spec = dict(design.controller)
+    name = spec.pop("name", "passive")
+    spec.update(ctl_v)
+    if name.startswith("lqr") and "gains" not in spec:
+        spec["car"] = car
+    return car, make_controller(name, **spec)
+
+
+def _layout_of(car: QuarterCar) -> dict[str, Any]:
+    if car.branch is not None:
+        return {"type": "series", **{k: float(getattr(car.branch, k)[0])
+                                     for k in ("k1", "c1", "b1", "k2", "c2", "b2")}}
+    if car.gear is not None:
+        return {"type": "gear", "k_gr": float(car.gear.k_gr[0]), "m_gr": float(car.gear.m_gr[0])}
+    return {"type": "parallel"}
+
+
+def _car_with_arrays(car_v: dict, layout: dict, curve: Any) -> QuarterCar:
+    from dihw.vehicle.parameters import GearMechanism, SeriesBranch
+
+    arrays = {k: np.asarray(v, dtype=float) for k, v in car_v.items()}
+    kind = layout.get("type", "parallel")
+    extra: dict[str, Any] = {}
+    if kind == "series":
+        extra["branch"] = SeriesBranch(**{k: layout.get(k, 0.0)
+                                          for k in ("k1", "c1", "b1", "k2", "c2", "b2")})
+    elif kind == "gear":
+        extra["gear"] = GearMechanism(layout.get("k_gr", 2.0), layout.get("m_gr", 0.0))
+    return QuarterCar(damper_curve=curve, **arrays, **extra)
+
+
+def evaluate_design(
+    design: VehicleDesign,
+    values: dict[str, Any] | None = None,
+    *,
+    metrics: tuple[str, ...] = ("rms_acceleration", "rms_tyre_load"),
+    exact: bool = False,
+    engine: str = "auto",
+    chunk: int = 2048,
+) -> dict[str, np.ndarray]:
+    """Metrics of a batch of variants of ``design`` (see the module doc for the engine).
+
+    Parameters
+    ----------
+    design : VehicleDesign
+        A loaded design file (car, controller, road, simulation).
+    values : dict, optional
+        Parameter name → scalar or array (one entry per design).
+    metrics : tuple of str
+        Names from :data:`METRICS`.
+    exact : bool
+        Stationary RMS on the design's ISO road from the Lyapunov equation.
+    engine : str
+        Passed to the switching batch ("auto", "numba", "numpy").
+    chunk : int
+        Designs per chunk for the general engine (memory bound).
+    """
+    for m in metrics:
+        if m not in METRICS:
+            raise InputError("metric", m, f"unknown; expected one of {list(METRICS)}")
+    car, controller = build_batch(design, values)
+    sim = design.simulation
+    road_spec = dict(design.road)
+    if exact:
+        if road_spec.get("type") not in ("iso", "noise"):
+            raise InputError("road.type", road_spec.get("type"),
+                             "exact stationary RMS needs an 'iso' or 'noise' road")
+        if controller.name != "passive":
+            raise InputError("controller", controller.name, "exact RMS needs a passive car")
+        bad = [m for m in metrics if m not in ("rms_acceleration", "rms_tyre_load",
+                                              "rms_deflection")]
+        if bad:
+            raise InputError("metric", bad[0], "has no stationary exact value")
+        out = stationary_rms(car, road_class=str(road_spec.get("class", "A")),
+                             convention=str(road_spec.get("convention", "iso")), speed=sim.speed)
+        return {m: out[m] for m in metrics}
+    road = build_road(road_spec, speed=sim.speed, duration=sim.duration)
+    n = max(car.size, controller.size)
+    transient = any(m in STEP_METRICS for m in metrics)
+    fast = not transient and car.branch is None and car.gear is None and car.damper_curve is None
+    if fast:
+        try:
+            _law(controller, car)
+        except InputError:
+            fast = False
+    if fast:
+        out = switching_metrics(car, controller, road, speed=sim.speed, duration=sim.duration,
+                                dt=sim.dt, engine=engine)
+        return {m: out[m] for m in metrics}
+    height = float(getattr(road, "height", 0.0)) if transient else None
+    if transient and not height:
+        raise InputError("metric", "transient", "step metrics need a 'step' road")
+    car = car.expanded(n)
+    results: dict[str, list] = {m: [] for m in metrics}
+    for lo in range(0, n, chunk):
+        idx = slice(lo, min(n, lo + chunk))
+        sub_car = _take(car, idx)
+        sub_ctl = _take(controller, idx)
+        r = simulate_quarter_car(sub_car, road, controller=sub_ctl, speed=sim.speed,
+                                 duration=sim.duration, dt=sim.dt)
+        got = response_metrics(r, window=(0.0, sim.duration), step_height=height)
+        for m in metrics:
+            results[m].append(got[m])
+    return {m: np.concatenate(v) for m, v in results.items()}
+
+
+def _take(obj: Any, idx: slice) -> Any:
+    """Slice every per-design array field of a car or controller dataclass."""
+    from dataclasses import fields, is_dataclass, replace
+
+    if not is_dataclass(obj):
+        return obj
+    changes = {}
+    for f in fields(obj):
+        value = getattr(obj, f.name)
+        if is_dataclass(value):
+            changes[f.name] = _take(value, idx)
+        elif isinstance(value, np.ndarray) and value.ndim >= 1 and value.shape[0] > 1:
+            changes[f.name] = value[idx]
+    return replace(obj, **changes) if changes else obj
