@@ -146,7 +146,8 @@ def test_linear_table_damper_equals_linear_damper():
 
 def test_table_damper_energy_balance():
     # passive, no road input after the step: spring + kinetic energy lost = damper dissipation
-    curve = ForceVelocityTable(np.array([0.0, 0.1, 0.5, 2.0]), np.array([0.0, 400.0, 900.0, 2000.0]))
+    curve = ForceVelocityTable(np.array([0.0, 0.1, 0.5, 2.0]),
+                               np.array([0.0, 400.0, 900.0, 2000.0]))
     car = QuarterCar(damper_curve=curve)
     r = simulate_quarter_car(car, StepRoad(0.1), duration=2.0, dt=1e-4)
     v_r = r.v_u[:, 0] - r.v_s[:, 0]

@@ -36,6 +36,7 @@ __all__ = [
     "FullCarParameters",
     "QuarterCarDesign",
     "VehicleDesign",
+    "apply_overrides",
     "build_road",
     "load_full_car",
     "load_vehicle_design",
@@ -137,15 +138,47 @@ def build_car(data: dict[str, Any], layout: dict[str, Any] | None = None,
     return QuarterCar(**kwargs)
 
 
-def load_vehicle_design(path: str | os.PathLike[str]) -> VehicleDesign:
+def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """Copy of raw design ``data`` with dotted keys replaced ("quarter_car.b": 6, ...).
+
+    Changing ``controller.name`` or ``road.type`` drops that table's other keys
+    from the file (they belong to the old law or road).
+    """
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in data.items()}
+    for key in ("controller.name", "road.type"):
+        if key in overrides:
+            table, field = key.split(".")
+            if out.get(table, {}).get(field) != overrides[key]:
+                out[table] = {}
+    for key, value in overrides.items():
+        table, dot, field = key.partition(".")
+        if not dot or not field:
+            raise InputError("override", key, "expected table.key, e.g. quarter_car.b")
+        out.setdefault(table, {})
+        if not isinstance(out[table], dict):
+            raise InputError("override", key, f"'{table}' is not a table")
+        out[table][field] = value
+    return out
+
+
+def load_vehicle_design(
+    path: str | os.PathLike[str], overrides: dict[str, Any] | None = None
+) -> VehicleDesign:
     """Read a quarter-car design TOML file (see the module doc).
+
+    Parameters
+    ----------
+    path : path
+        The TOML file.
+    overrides : dict, optional
+        Dotted keys replacing values of the file (see :func:`apply_overrides`).
 
     Raises
     ------
     InputError
         For a missing table, an unknown key, a bad value or unit (names the field).
     """
-    data = load_toml(path)
+    data = apply_overrides(load_toml(path), overrides or {})
     where = f"{os.fspath(path)}:"
     known = {"quarter_car", "layout", "controller", "road", "simulation"}
     for key in data:

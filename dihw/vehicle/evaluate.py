@@ -26,7 +26,7 @@ from dihw.vehicle.parameters import QuarterCar
 from dihw.vehicle.quarter_car_sim import simulate_quarter_car
 from dihw.vehicle.switching_batch import _law, switching_metrics
 
-__all__ = ["METRICS", "build_batch", "evaluate_design"]
+__all__ = ["METRICS", "build_batch", "evaluate_design", "sweep_grid"]
 
 METRICS = ("rms_acceleration", "rms_tyre_load", "rms_deflection", *STEP_METRICS)
 CAR_KEYS = ("m_s", "m_u", "k", "c", "k_t", "b")
@@ -184,3 +184,28 @@ def _take(obj: Any, idx: slice) -> Any:
         elif isinstance(value, np.ndarray) and value.ndim >= 1 and value.shape[0] > 1:
             changes[f.name] = value[idx]
     return replace(obj, **changes) if changes else obj
+
+
+def sweep_grid(
+    design: VehicleDesign,
+    grid: dict[str, Any],
+    *,
+    metrics: tuple[str, ...] = ("rms_acceleration", "rms_tyre_load", "rms_deflection"),
+    exact: bool = False,
+):
+    """Full-factorial sweep: every combination of the ``grid`` values, as a DataFrame.
+
+    Columns: the parameters, then the metrics with units in their names.
+    """
+    import pandas as pd
+
+    from dihw.vehicle.pareto import _label
+
+    if not grid:
+        raise InputError("grid", grid, "give at least one parameter to vary")
+    names = list(grid)
+    mesh = np.meshgrid(*[np.atleast_1d(np.asarray(grid[n], dtype=float)) for n in names],
+                       indexing="ij")
+    values = {n: m.ravel() for n, m in zip(names, mesh, strict=True)}
+    out = evaluate_design(design, values, metrics=metrics, exact=exact)
+    return pd.DataFrame(values | {_label(m): out[m] for m in metrics})
