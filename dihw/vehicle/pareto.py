@@ -112,9 +112,9 @@ class ParetoResult:
                 label="Pareto front (NSGA-II)")
         ref_y = self.reference[1] if self.reference.size > 1 else self.reference[0]
         ax.plot(self.reference[0], ref_y, "r*", ms=12, label="reference design")
-        ax.set_xlabel(_label(self.objectives[0]))
+        ax.set_xlabel(AXES.get(self.objectives[0], self.objectives[0]))
         if self.f.shape[1] > 1:
-            ax.set_ylabel(_label(self.objectives[1]))
+            ax.set_ylabel(AXES.get(self.objectives[1], self.objectives[1]))
         ax.grid(True, alpha=0.3)
         ax.legend()
         fig.tight_layout()
@@ -126,6 +126,12 @@ class ParetoResult:
 
 UNITS = {"rms_acceleration": "m_s2", "rms_tyre_load": "N", "rms_deflection": "m",
          "rise_time": "s", "peak_time": "s", "overshoot_pct": "pct", "settling_time": "s"}
+
+
+AXES = {"rms_acceleration": "RMS body acceleration (m/s²)",
+        "rms_tyre_load": "RMS dynamic tyre load (N)", "rms_deflection": "RMS deflection (m)",
+        "rise_time": "rise time 10–90 % (s)", "peak_time": "peak time (s)",
+        "overshoot_pct": "overshoot (%)", "settling_time": "settling time 2 % (s)"}
 
 
 def _label(metric: str) -> str:
