@@ -194,11 +194,13 @@ def lyapunov_batch(a: np.ndarray, q: np.ndarray, chunk: int = 50000) -> np.ndarr
     m = sel.shape[0]
     out = np.empty((n, s, s))
     for lo in range(0, n, chunk):
+        # einsum, not BLAS: tall-skinny products gain nothing from BLAS threads, which
+        # only contend on a shared machine
         aa = a[lo:lo + chunk].reshape(-1, s * s)
-        reduced = (aa @ op).reshape(-1, m, m)
-        rhs = -(q[lo:lo + chunk].reshape(-1, s * s) @ sel.T)
+        reduced = np.einsum("nk,kj->nj", aa, op).reshape(-1, m, m)
+        rhs = -np.einsum("nk,jk->nj", q[lo:lo + chunk].reshape(-1, s * s), sel)
         p = np.linalg.solve(reduced, rhs[:, :, None])[:, :, 0]
-        out[lo:lo + chunk] = (p @ dup.T).reshape(-1, s, s)
+        out[lo:lo + chunk] = np.einsum("nk,jk->nj", p, dup).reshape(-1, s, s)
     return out
 
 
@@ -239,7 +241,7 @@ def stationary_rms(
                          "is not asymptotically stable (no stationary RMS); check c, k, b")
     out = {}
     for key, row in zip(OUTPUTS, (lin.acceleration, lin.tyre_load, lin.deflection), strict=True):
-        out[key] = np.sqrt(np.einsum("ni,nij,nj->n", row, p, row))
+        out[key] = np.sqrt(np.einsum("ni,ni->n", np.einsum("nij,nj->ni", p, row), row))
     return out
 
 

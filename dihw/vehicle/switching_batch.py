@@ -14,6 +14,7 @@ general engine :func:`~dihw.vehicle.quarter_car_sim.simulate_quarter_car`).
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
@@ -80,10 +81,12 @@ def _mode_matrices(car: QuarterCar, values: dict[str, Any], dt: float):
     lin = linear_model(QuarterCar(c=c, b=b, **rep))
     a, bz = lin.a, lin.b_displacement
     phi = dp5_step(lambda _s, x: a @ x, np.broadcast_to(np.eye(4), a.shape).copy(), dt)
-    gam = np.empty((a.shape[0], 4, 6))
-    for i in range(6):
-        gam[:, :, i] = dp5_step(lambda s, x, i=i: a @ x + (bz[:, :, None] if s == i else 0.0),
-                                np.zeros((a.shape[0], 4, 1)), dt)[:, :, 0]
+    unit = np.eye(6)  # column i of the response carries a unit input at stage i only
+
+    def drive(stage, x):
+        return a @ x + bz[:, :, None] * unit[stage][None, None, :]
+
+    gam = dp5_step(drive, np.zeros((a.shape[0], 4, 6)), dt)
     rows = a[:, 2:4, :]
     feed = bz[:, 2:4]
     return (phi.reshape(n, 4, 4, 4), gam.reshape(n, 4, 4, 6), rows.reshape(n, 4, 2, 4),
@@ -167,8 +170,20 @@ def switching_metrics(
         params[:, -1] = np.broadcast_to(values["c_lo"], (n,))
         params[:, -1] += 0.5 * (np.broadcast_to(values["c_hi"], (n,)) - params[:, -1])
         c_modes = np.stack([np.broadcast_to(values[k], (n,)) for k in ("c_lo", "c_hi")], 1)
-        out = _kernel()(code, phi, gam, rows, feed, car.broadcast("k_t"), params,
-                        np.ascontiguousarray(c_modes), z_grid, z_stage, weights)
+        # piecewise-constant roads (steps, potholes) have few distinct stage rows: precompute
+        # the input term Σ_i Γ_i z_i of each mode for each distinct row
+        uniq, row_index = np.unique(z_stage, axis=0, return_inverse=True)
+        if uniq.shape[0] <= 8:
+            drive = np.einsum("nmrs,us->nmur", gam, uniq)
+            row_index = row_index.ravel().astype(np.int64)
+        else:
+            drive = np.zeros((n, 4, 0, 4))
+            row_index = np.zeros(0, dtype=np.int64)
+        with warnings.catch_warnings():  # e.g. a read-only cache folder: not the user's problem
+            warnings.simplefilter("ignore", numba.NumbaWarning)
+            out = _kernel()(code, phi, gam, rows, feed, car.broadcast("k_t"), params,
+                            np.ascontiguousarray(c_modes), z_grid, z_stage, weights, drive,
+                            row_index)
     else:
         out = _numpy_loop(car, controller, values, phi, gam, rows, feed, z_grid, z_stage,
                           weights, t)
@@ -218,8 +233,10 @@ def _kernel():
     return _KERNEL
 
 
-def _kernel_py(code, phi, gam, rows, feed, k_t, params, c_modes, z_grid, z_stage, weights):
+def _kernel_py(code, phi, gam, rows, feed, k_t, params, c_modes, z_grid, z_stage, weights,
+               drive, row_index):
     n = phi.shape[0]
+    few_rows = drive.shape[2] > 0
     steps = z_stage.shape[0]
     out = np.zeros((n, 4))
     for d in numba.prange(n):
@@ -286,22 +303,25 @@ def _kernel_py(code, phi, gam, rows, feed, k_t, params, c_modes, z_grid, z_stage
                 peak = x0
             if i == steps:
                 break
-            z0, z1, z2, z3, z4, z5 = (z_stage[i, 0], z_stage[i, 1], z_stage[i, 2],
-                                      z_stage[i, 3], z_stage[i, 4], z_stage[i, 5])
             p = phi[d, m]
-            g = gam[d, m]
-            y0 = (p[0, 0] * x0 + p[0, 1] * x1 + p[0, 2] * x2 + p[0, 3] * x3
-                  + g[0, 0] * z0 + g[0, 1] * z1 + g[0, 2] * z2 + g[0, 3] * z3
-                  + g[0, 4] * z4 + g[0, 5] * z5)
-            y1 = (p[1, 0] * x0 + p[1, 1] * x1 + p[1, 2] * x2 + p[1, 3] * x3
-                  + g[1, 0] * z0 + g[1, 1] * z1 + g[1, 2] * z2 + g[1, 3] * z3
-                  + g[1, 4] * z4 + g[1, 5] * z5)
-            y2 = (p[2, 0] * x0 + p[2, 1] * x1 + p[2, 2] * x2 + p[2, 3] * x3
-                  + g[2, 0] * z0 + g[2, 1] * z1 + g[2, 2] * z2 + g[2, 3] * z3
-                  + g[2, 4] * z4 + g[2, 5] * z5)
-            y3 = (p[3, 0] * x0 + p[3, 1] * x1 + p[3, 2] * x2 + p[3, 3] * x3
-                  + g[3, 0] * z0 + g[3, 1] * z1 + g[3, 2] * z2 + g[3, 3] * z3
-                  + g[3, 4] * z4 + g[3, 5] * z5)
+            y0 = p[0, 0] * x0 + p[0, 1] * x1 + p[0, 2] * x2 + p[0, 3] * x3
+            y1 = p[1, 0] * x0 + p[1, 1] * x1 + p[1, 2] * x2 + p[1, 3] * x3
+            y2 = p[2, 0] * x0 + p[2, 1] * x1 + p[2, 2] * x2 + p[2, 3] * x3
+            y3 = p[3, 0] * x0 + p[3, 1] * x1 + p[3, 2] * x2 + p[3, 3] * x3
+            if few_rows:
+                g = drive[d, m, row_index[i]]
+                y0 += g[0]
+                y1 += g[1]
+                y2 += g[2]
+                y3 += g[3]
+            else:
+                g2 = gam[d, m]
+                for st in range(6):
+                    zs = z_stage[i, st]
+                    y0 += g2[0, st] * zs
+                    y1 += g2[1, st] * zs
+                    y2 += g2[2, st] * zs
+                    y3 += g2[3, st] * zs
             x0, x1, x2, x3 = y0, y1, y2, y3
         out[d, 0] = s0
         out[d, 1] = s1
