@@ -1,2 +1,76 @@
 """Vehicle models: quarter car with inerter layouts and controllers, roads, metrics,
-exact answers and Pareto fronts."""
+exact linear answers and Pareto fronts.
+
+Conventions that reproduce the source study's published step results
+(source-study.md §5; checked in tests/test_vehicle_study_step.py):
+
+* the 0.1 m road step is applied at t = 0, so z_g(0) = 0.1 m and the t = 0
+  sample carries the full tyre load k_t·0.1;
+* fixed-step Dormand–Prince 5 at 1 ms; metrics over 0–5 s from the 1 ms
+  samples; RMS as the trapezoidal time average (the t = 0 and t = 5 s
+  samples get half weight);
+* controllers are sampled every step and hold their setting over it; laws
+  that use the relative acceleration decide with the previous 1 ms sample's
+  value (the algebraic-loop treatment), accelerations are recorded with the
+  setting applied from that sample;
+* transient figures interpolate between samples (linear for the 10/90 % and
+  2 %-band crossings, a parabola at the peak); the 2 % band is relative to the
+  step height.
+
+The full-car and handling models (``full_car``, ``handling``, ``tyre``) live
+in their own modules and use :func:`~dihw.vehicle.roads.wheel_inputs` for
+per-wheel road arrays.
+"""
+
+from dihw.vehicle.controllers import CONTROLLERS, make_controller
+from dihw.vehicle.damper_curve import ForceVelocityTable, read_force_velocity_csv
+from dihw.vehicle.design_file import load_full_car, load_vehicle_design
+from dihw.vehicle.linear import stationary_rms, step_response, transfer_function
+from dihw.vehicle.metrics import response_metrics, rms, step_metrics
+from dihw.vehicle.parameters import (
+    GearMechanism,
+    QuarterCar,
+    SeriesBranch,
+    critical_stiffness,
+    ride_optimal_damping,
+)
+from dihw.vehicle.quarter_car_sim import simulate_quarter_car
+from dihw.vehicle.roads import (
+    BumpRoad,
+    FilteredNoiseRoad,
+    PotholeRoad,
+    SinusoidSumRoad,
+    StepRoad,
+    iso8608_road,
+    track_pair,
+    wheel_inputs,
+)
+
+__all__ = [
+    "CONTROLLERS",
+    "BumpRoad",
+    "FilteredNoiseRoad",
+    "ForceVelocityTable",
+    "GearMechanism",
+    "PotholeRoad",
+    "QuarterCar",
+    "SeriesBranch",
+    "SinusoidSumRoad",
+    "StepRoad",
+    "critical_stiffness",
+    "iso8608_road",
+    "load_full_car",
+    "load_vehicle_design",
+    "make_controller",
+    "read_force_velocity_csv",
+    "response_metrics",
+    "ride_optimal_damping",
+    "rms",
+    "simulate_quarter_car",
+    "stationary_rms",
+    "step_metrics",
+    "step_response",
+    "track_pair",
+    "transfer_function",
+    "wheel_inputs",
+]

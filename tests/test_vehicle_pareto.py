@@ -1,0 +1,80 @@
+"""Pareto fronts: determinism, constraints, Dask, and the study's qualitative findings."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from dihw.vehicle.controllers import make_controller
+from dihw.vehicle.design_file import load_vehicle_design
+from dihw.vehicle.linear import stationary_rms
+from dihw.vehicle.parameters import QuarterCar
+from dihw.vehicle.pareto import pareto_front, parse_constraint
+from dihw.vehicle.roads import StepRoad
+from dihw.vehicle.switching_batch import switching_metrics
+
+BOUNDS = {"c": (900.0, 6000.0), "b": (0.0, 320.0)}
+
+
+@pytest.fixture(scope="module")
+def iso_design(repo_root):
+    design = load_vehicle_design(repo_root / "designs" / "quarter_car_rear.toml")
+    return dataclasses.replace(design, road={"type": "iso", "class": "A"})
+
+
+def test_same_seed_same_front_different_seed_different(iso_design):
+    a = pareto_front(iso_design, BOUNDS, evaluations=600, pop_size=40, exact=True, seed=3)
+    b = pareto_front(iso_design, BOUNDS, evaluations=600, pop_size=40, exact=True, seed=3)
+    c = pareto_front(iso_design, BOUNDS, evaluations=600, pop_size=40, exact=True, seed=4)
+    np.testing.assert_array_equal(a.f, b.f)
+    assert a.f.shape != c.f.shape or not np.array_equal(a.f, c.f)
+
+
+def test_front_is_non_dominated_and_dominates_reference(iso_design):
+    r = pareto_front(iso_design, BOUNDS, evaluations=2000, pop_size=50, exact=True)
+    f = r.f
+    for i in range(len(f)):
+        dominated = np.all(f <= f[i], axis=1) & np.any(f < f[i], axis=1)
+        assert not dominated.any()
+    # the reference car (c = 1500, b = 0) is not better than the front in both objectives
+    assert np.any(np.all(f <= r.reference * (1 + 1e-3), axis=1))
+    # k is below the critical stiffness: the grip end of the front has no inertance
+    assert r.x[np.argmin(f[:, 1]), 1] < 1.0
+
+
+def test_linear_constraint_is_respected(iso_design):
+    r = pareto_front(iso_design, BOUNDS, evaluations=600, pop_size=40, exact=True,
+                     constraints=("c - 10*b >= 1000",))
+    assert np.all(r.x[:, 0] - 10 * r.x[:, 1] >= 1000 - 1e-6)
+    con = parse_constraint("2*k_gr_hard + 0.5 < k_gr_soft")
+    assert con.coefficients == {"k_gr_hard": 2.0, "k_gr_soft": -1.0} and con.bound == -0.5
+
+
+def test_dask_scheduler_gives_the_same_front(iso_design):
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.Client(processes=False, dashboard_address=None, n_workers=1,
+                            threads_per_worker=2) as client:
+        a = pareto_front(iso_design, BOUNDS, evaluations=400, pop_size=40, exact=True,
+                         scheduler=client)
+    b = pareto_front(iso_design, BOUNDS, evaluations=400, pop_size=40, exact=True)
+    np.testing.assert_allclose(a.f, b.f, rtol=1e-12)
+
+
+def test_ride_optimal_parallel_inertance_is_small():
+    # the study: the ride-optimal parallel inertance is small (about 4-6 kg) at c = 1500
+    b = np.linspace(0.0, 30.0, 301)
+    rand = stationary_rms(QuarterCar(b=b), road_class="A")["rms_acceleration"]
+    step = switching_metrics(QuarterCar(b=b), make_controller("passive"), StepRoad())
+    for values in (rand, step["rms_acceleration"]):
+        assert 3.0 <= b[np.argmin(values)] <= 7.0
+
+
+def test_switching_case_front(repo_root):
+    design = load_vehicle_design(repo_root / "designs" / "quarter_car_rear.toml")
+    design = dataclasses.replace(design, controller={"name": "switchable_inerter", "b_on": 14.0})
+    r = pareto_front(design, {"c": (900.0, 6000.0), "b_on": (0.0, 320.0)}, evaluations=400,
+                     pop_size=40)
+    assert r.reference[0] == pytest.approx(1.7616, rel=5e-3)  # study: b_on = 14 kg, c = 1500
+    assert r.f[:, 0].min() < r.reference[0]
