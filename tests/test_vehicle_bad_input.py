@@ -37,10 +37,14 @@ def test_non_physical_sets():
         SeriesBranch(k1=1000.0, k2=2000.0)
     with pytest.raises(InputError, match="undamped mode"):
         stationary_rms(QuarterCar(c=0.0), road_class="A")
-    with pytest.raises(InputError, match=r"controller\.c_min = \[2000\.0\]: exceeds c_max"):
+    with pytest.raises(InputError, match=r"controller\.c_min = 2000\.0: exceeds c_max"):
         make_controller("skyhook", c_min=2000.0, c_max=1000.0)
     with pytest.raises(InputError, match=r"controller\.alpha"):
         make_controller("hybrid", alpha=1.5)
+    with pytest.raises(InputError, match=r"controller\.b_on = -14\.0: must be non-negative"):
+        make_controller("switchable_inerter", b_on=-14.0)
+    with pytest.raises(InputError, match=r"controller\.k_gr_hard"):
+        make_controller("gear_switching", k_gr_hard=0.5)
 
 
 def test_unknown_controller_and_parameter():

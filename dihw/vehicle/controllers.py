@@ -82,10 +82,6 @@ class Setting:
     k_gr: np.ndarray | None = None
 
 
-def _p(value: Any, name: str) -> np.ndarray:
-    return as_batch(value, name, positive=True)
-
-
 class Controller:
     """Base: the passive setting of the car. Subclasses override :meth:`decide`."""
 
@@ -94,6 +90,35 @@ class Controller:
     uses_acceleration = False
     #: True when the law changes the gear ratio (needs a gear layout).
     needs_gear = False
+
+    def __post_init__(self) -> None:
+        from dataclasses import fields, is_dataclass
+
+        if not is_dataclass(self):
+            return
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name in ("name", "continuous", "gains", "alpha") or value is None:
+                continue
+            arr = as_batch(value, f"controller.{f.name}", positive=True)
+            object.__setattr__(self, f.name, arr if arr.size > 1 else float(arr[0]))
+        if "gains" in {f.name for f in fields(self)} and self.gains is None:
+            raise InputError("controller.gains", None, "required; compute them with "
+                             "dihw.vehicle.lqr.lqr_gains(car, ...) or use make_controller")
+        if getattr(self, "gains", None) is not None:
+            gains = np.atleast_2d(np.asarray(self.gains, dtype=float))
+            if gains.shape[-1] != 4 or not np.all(np.isfinite(gains)):
+                raise InputError("controller.gains", gains.shape, "expected finite (4,) or (n, 4)")
+            object.__setattr__(self, "gains", gains)
+        lo_hi = [("c_min", "c_max"), ("c_low", "c_high"), ("k_gr_hard", "k_gr_soft")]
+        for lo, hi in lo_hi[:2]:
+            if hasattr(self, lo) and np.any(np.asarray(getattr(self, lo)) >
+                                            np.asarray(getattr(self, hi))):
+                raise InputError(f"controller.{lo}", getattr(self, lo),
+                                 f"exceeds {hi}: did you swap them?")
+        for name in ("k_gr_hard", "k_gr_soft"):
+            if hasattr(self, name) and np.any(np.asarray(getattr(self, name)) <= 1.0):
+                raise InputError(f"controller.{name}", getattr(self, name), "must exceed 1")
 
     @property
     def size(self) -> int:
@@ -139,15 +164,11 @@ class Hybrid(Controller):
     name: str = "skyhook"
 
     def __post_init__(self) -> None:
-        for f in ("c_min", "c_max", "c_sky", "c_gnd"):
-            object.__setattr__(self, f, _p(getattr(self, f), f"controller.{f}"))
+        super().__post_init__()
         alpha = as_batch(self.alpha, "controller.alpha")
         if np.any((alpha < 0) | (alpha > 1)):
             raise InputError("controller.alpha", alpha.tolist(), "must lie in [0, 1]")
-        object.__setattr__(self, "alpha", alpha)
-        if np.any(self.c_min > self.c_max):
-            raise InputError("controller.c_min", self.c_min.tolist(),
-                             "exceeds c_max: did you swap them?")
+        object.__setattr__(self, "alpha", alpha if alpha.size > 1 else float(alpha[0]))
 
     def decide(self, s: Sample, car: QuarterCar) -> Setting:
         v_r = s.v_r
