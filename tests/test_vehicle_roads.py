@@ -17,6 +17,7 @@ from dihw.vehicle.roads import (
     iso_roughness,
     track_pair,
     wheel_inputs,
+    wheel_stage_inputs,
 )
 
 
@@ -93,6 +94,13 @@ def test_rear_wheels_delayed_by_wheelbase_over_speed():
     assert first[0] == first[1] == 0.0
     assert first[2] == pytest.approx(2.76 / 20.0, abs=1e-3)
     assert first[3] == first[2]
+
+
+def test_stage_inputs_per_wheel_match_pointwise():
+    left, right = track_pair(lambda s: iso8608_road("B", count=200, seed=s), 0.3, seed=1)
+    z = wheel_stage_inputs(left, right, speed=20.0, wheelbase=2.76, dt=1e-3, steps=500)
+    t = np.arange(500)[:, None] * 1e-3 + np.array([0, 0.2, 0.3, 0.8, 8 / 9, 1.0]) * 1e-3
+    np.testing.assert_allclose(z, wheel_inputs(left, right, t, 20.0, 2.76), atol=1e-12)
 
 
 def test_bump_and_pothole_shapes():

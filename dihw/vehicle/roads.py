@@ -34,6 +34,7 @@ __all__ = [
     "iso_roughness",
     "track_pair",
     "wheel_inputs",
+    "wheel_stage_inputs",
 ]
 
 N0 = 0.1  # reference spatial frequency, cycle/m
@@ -295,9 +296,10 @@ def track_pair(make_track, correlation: float = 0.0, seed: int = 0) -> tuple[Roa
 def wheel_inputs(
     left: Road, right: Road, t: Any, speed: float, wheelbase: float
 ) -> np.ndarray:
-    """Road heights under the four wheels, m, shape (4, len(t)): FL, FR, RL, RR.
+    """Road heights under the four wheels, m, shape (4, *t.shape): FL, FR, RL, RR.
 
     Front wheels are at x = V t, rear wheels at x = V t − L (delayed by L/V).
+    ``t`` may have any shape (for example (steps, 6) solver stage times).
 
     Raises
     ------
@@ -315,3 +317,30 @@ def wheel_inputs(
         track.check_covers(float(np.min(x_rear)), float(np.max(x_front)), f"road.{name}")
     return np.stack([left.elevation(x_front), right.elevation(x_front),
                      left.elevation(x_rear), right.elevation(x_rear)])
+
+
+def wheel_stage_inputs(
+    left: Road, right: Road, *, speed: float, wheelbase: float, dt: float, steps: int,
+    stage_fractions: Any = (0.0, 0.2, 0.3, 0.8, 8 / 9, 1.0),
+) -> np.ndarray:
+    """Per-wheel heights at solver stage times t_n + c_i dt, shape (4, steps, n_stages), m.
+
+    The default fractions are the Dormand–Prince 5 stages; uniform grids use
+    each road's fast :meth:`Road.sample_uniform`. Order FL, FR, RL, RR.
+    """
+    if not speed > 0:
+        raise InputError("speed", speed, "must be positive")
+    if not wheelbase > 0:
+        raise InputError("wheelbase", wheelbase, "must be positive")
+    if int(steps) < 1 or not dt > 0:
+        raise InputError("steps/dt", (steps, dt), "need steps >= 1 and dt > 0")
+    frac = np.asarray(stage_fractions, dtype=float)
+    x_end = speed * dt * (steps - 1 + frac.max())
+    for name, track in (("left", left), ("right", right)):
+        track.check_covers(-wheelbase, x_end, f"road.{name}")
+    out = np.empty((4, int(steps), frac.size))
+    for j, c in enumerate(frac):
+        for w, (track, offset) in enumerate(((left, 0.0), (right, 0.0), (left, wheelbase),
+                                             (right, wheelbase))):
+            out[w, :, j] = track.sample_uniform(speed * c * dt - offset, speed * dt, int(steps))
+    return out
