@@ -160,3 +160,23 @@ def test_table_damper_energy_balance():
                 + 0.5 * 22000.0 * z_r[i] ** 2 + 0.5 * 192000.0 * z_t[i] ** 2)
 
     assert energy(0) - energy(-1) == pytest.approx(dissipated, rel=1e-4)
+
+
+@pytest.mark.parametrize("car", [
+    QuarterCar(b=14.0),
+    QuarterCar(gear=GearMechanism(k_gr=3.0, m_gr=5.0)),
+])
+def test_energy_balance_with_inerter_and_gear_mass(car):
+    # after the step the road is still: stored energy lost = energy dissipated by the damper
+    r = simulate_quarter_car(car, StepRoad(0.1), duration=1.5, dt=2e-4)
+    z_r, v_r = r.z_u[:, 0] - r.z_s[:, 0], r.v_u[:, 0] - r.v_s[:, 0]
+    if car.gear is None:
+        rho, m_gr, b = 1.0, 0.0, 14.0
+    else:
+        rho, m_gr, b = 1.5, 5.0, 0.0
+    v_m = rho * r.v_s[:, 0] + (1 - rho) * r.v_u[:, 0]  # gear mass velocity
+    energy = (0.5 * 317.5 * r.v_s[:, 0] ** 2 + 0.5 * 45.4 * r.v_u[:, 0] ** 2
+              + 0.5 * b * v_r**2 + 0.5 * m_gr * v_m**2 + 0.5 * 22000.0 * (rho * z_r) ** 2
+              + 0.5 * 192000.0 * (0.1 - r.z_u[:, 0]) ** 2)
+    dissipated = np.trapezoid(1500.0 * (rho * v_r) ** 2, r.t)
+    assert energy[0] - energy[-1] == pytest.approx(dissipated, rel=1e-5)
