@@ -160,47 +160,45 @@ def linear_model(car: QuarterCar) -> LinearQuarterCar:
 
 
 @cache
-def _lyapunov_operator(s: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Constant maps of the symmetric Kronecker form, s(s+1)/2 unknowns.
+def _lyapunov_operator(s: int):
+    """Constant maps of the symmetric Kronecker form, m = s(s+1)/2 unknowns.
 
-    The reduced operator is linear in A: reduced = (vec(A) @ op).reshape(m, m).
+    Returns the sparse operator ``op`` (m·m × s·s) with reduced = op @ vec(A),
+    the indices of vec(Q) that form the right-hand side, and for each entry of
+    vec(P) the index of its unknown.
     """
+    from scipy.sparse import csr_matrix
+
     iu = np.triu_indices(s)
     m = iu[0].size
-    dup = np.zeros((s * s, m))
-    for col, (i, j) in enumerate(zip(*iu, strict=True)):
-        dup[i * s + j, col] = dup[j * s + i, col] = 1.0
-    sel = np.zeros((m, s * s))
-    sel[np.arange(m), iu[0] * s + iu[1]] = 1.0
-    eye = np.eye(s)
-    op = np.empty((s * s, m * m))
-    for kl in range(s * s):
-        unit = np.zeros(s * s)
-        unit[kl] = 1.0
-        e = unit.reshape(s, s)
-        kron = np.kron(e, eye) + np.kron(eye, e)  # vec(E P + P Eᵀ) for row-major vec
-        op[kl] = (sel @ kron @ dup).ravel()
-    return op, sel, dup
+    unknown = np.empty((s, s), dtype=np.intp)
+    unknown[iu] = np.arange(m)
+    unknown[iu[1], iu[0]] = np.arange(m)
+    dense = np.zeros((m * m, s * s))
+    # equation (i, j), i <= j: Σ_k A_ik P_kj + P_ik A_jk = −Q_ij
+    for row, (i, j) in enumerate(zip(*iu, strict=True)):
+        for k in range(s):
+            dense[row * m + unknown[k, j], i * s + k] += 1.0
+            dense[row * m + unknown[i, k], j * s + k] += 1.0
+    return csr_matrix(dense), iu[0] * s + iu[1], unknown.ravel()
 
 
-def lyapunov_batch(a: np.ndarray, q: np.ndarray, chunk: int = 50000) -> np.ndarray:
+def lyapunov_batch(a: np.ndarray, q: np.ndarray, chunk: int = 4096) -> np.ndarray:
     """Solve A P + P Aᵀ + Q = 0 for symmetric P over a batch: a (n, s, s), q (n, s, s).
 
     Uses the symmetric Kronecker form (s(s+1)/2 unknowns), assembled for the
-    whole batch with one matrix product, and one batched solve.
+    whole batch with one sparse product, and one batched dense solve.
     """
     n, s, _ = a.shape
-    op, sel, dup = _lyapunov_operator(s)
-    m = sel.shape[0]
+    op, rhs_index, unknown = _lyapunov_operator(s)
+    m = rhs_index.size
     out = np.empty((n, s, s))
     for lo in range(0, n, chunk):
-        # einsum, not BLAS: tall-skinny products gain nothing from BLAS threads, which
-        # only contend on a shared machine
         aa = a[lo:lo + chunk].reshape(-1, s * s)
-        reduced = np.einsum("nk,kj->nj", aa, op).reshape(-1, m, m)
-        rhs = -np.einsum("nk,jk->nj", q[lo:lo + chunk].reshape(-1, s * s), sel)
+        reduced = np.ascontiguousarray((op @ aa.T).T).reshape(-1, m, m)
+        rhs = -q[lo:lo + chunk].reshape(-1, s * s)[:, rhs_index]
         p = np.linalg.solve(reduced, rhs[:, :, None])[:, :, 0]
-        out[lo:lo + chunk] = np.einsum("nk,jk->nj", p, dup).reshape(-1, s, s)
+        out[lo:lo + chunk] = p[:, unknown].reshape(-1, s, s)
     return out
 
 
