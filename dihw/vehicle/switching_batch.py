@@ -68,16 +68,21 @@ def _law(controller: ctl.Controller, car: QuarterCar) -> tuple[int, dict[str, An
 
 
 def _mode_matrices(car: QuarterCar, values: dict[str, Any], dt: float):
-    """Φ (n, 4, 4, 4), Γ (n, 4, 4, 6), output rows (n, 4, 2, 4) and feedthrough (n, 4, 2)."""
+    """Φ (n, 4, 4, 4), Γ (n, 4, 4, 6), output rows (n, 4, 2, 4) and feedthrough (n, 4, 2).
+
+    Mode index ic + 2 ib (c_lo/c_hi, b_lo/b_hi); a law that switches only one
+    element has two distinct modes, which are computed once and shared.
+    """
     n = car.size
-    cs, bs = [], []
-    for ib in ("b_lo", "b_hi"):
-        for ic in ("c_lo", "c_hi"):
-            cs.append(np.broadcast_to(values[ic], (n,)))
-            bs.append(np.broadcast_to(values[ib], (n,)))
-    c = np.stack(cs, axis=1).ravel()  # design-major, mode index = ic + 2 ib
-    b = np.stack(bs, axis=1).ravel()
-    rep = {name: np.repeat(car.broadcast(name), 4) for name in ("m_s", "m_u", "k", "k_t")}
+    c_vals = [np.broadcast_to(values[k], (n,)) for k in ("c_lo", "c_hi")]
+    b_vals = [np.broadcast_to(values[k], (n,)) for k in ("b_lo", "b_hi")]
+    ic_set = (0, 1) if np.any(c_vals[0] != c_vals[1]) else (0,)
+    ib_set = (0, 1) if np.any(b_vals[0] != b_vals[1]) else (0,)
+    combos = [(ic, ib) for ib in ib_set for ic in ic_set]
+    k = len(combos)
+    c = np.stack([c_vals[ic] for ic, _ in combos], axis=1).ravel()  # design-major
+    b = np.stack([b_vals[ib] for _, ib in combos], axis=1).ravel()
+    rep = {name: np.repeat(car.broadcast(name), k) for name in ("m_s", "m_u", "k", "k_t")}
     lin = linear_model(QuarterCar(c=c, b=b, **rep))
     a, bz = lin.a, lin.b_displacement
     phi = dp5_step(lambda _s, x: a @ x, np.broadcast_to(np.eye(4), a.shape).copy(), dt)
@@ -87,10 +92,12 @@ def _mode_matrices(car: QuarterCar, values: dict[str, Any], dt: float):
         return a @ x + bz[:, :, None] * unit[stage][None, None, :]
 
     gam = dp5_step(drive, np.zeros((a.shape[0], 4, 6)), dt)
-    rows = a[:, 2:4, :]
-    feed = bz[:, 2:4]
-    return (phi.reshape(n, 4, 4, 4), gam.reshape(n, 4, 4, 6), rows.reshape(n, 4, 2, 4),
-            feed.reshape(n, 4, 2))
+    parts = [phi.reshape(n, k, 4, 4), gam.reshape(n, k, 4, 6),
+             a[:, 2:4, :].reshape(n, k, 2, 4), bz[:, 2:4].reshape(n, k, 2)]
+    # mode m = ic + 2 ib maps to the computed combo with the same distinct elements
+    index = [combos.index((ic if ic in ic_set else 0, ib if ib in ib_set else 0))
+             for ib in (0, 1) for ic in (0, 1)]
+    return tuple(np.ascontiguousarray(part[:, index]) for part in parts)
 
 
 def _weights(t: np.ndarray, window: tuple[float, float]) -> tuple[np.ndarray, float]:
