@@ -302,7 +302,11 @@ class LimitedDisplacement(Controller):
 
 @dataclass(frozen=True)
 class FreePlayInerter(Controller):
-    """Inerter with mechanical free play a (m): b = b_on when |z_r| >= a, else 0."""
+    """Inerter with mechanical free play a (m): b = b_on when |z_r| >= a, else 0.
+
+    The study's "non-linear inerter" (a rack with a toothless section); like
+    the control laws it is evaluated at the 1 ms samples.
+    """
 
     b_on: Any = 14.0
     a: Any = 0.005

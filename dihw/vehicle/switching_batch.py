@@ -21,10 +21,11 @@ import numpy as np
 
 from dihw.errors import InputError
 from dihw.vehicle import controllers as ctl
+from dihw.vehicle.controllers import Sample
 from dihw.vehicle.dp5 import dp5_step
 from dihw.vehicle.linear import linear_model
 from dihw.vehicle.parameters import QuarterCar
-from dihw.vehicle.quarter_car_sim import Sample, _grid, _stage_heights
+from dihw.vehicle.quarter_car_sim import _grid, _stage_heights
 from dihw.vehicle.roads import Road
 
 __all__ = ["HAVE_NUMBA", "switching_metrics"]
