@@ -46,6 +46,18 @@ def test_fast_batch_equals_general_engine(name, engine):
         np.testing.assert_allclose(fast[key], ref[key], rtol=1e-10)
 
 
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_fast_batch_gear_switching_equals_general_engine(engine):
+    if engine == "numba" and not switching_batch.HAVE_NUMBA:
+        pytest.skip("numba not installed")
+    car = QuarterCar(gear=GearMechanism(k_gr=3.0, m_gr=2.0))
+    ctl = GearSwitching(k_gr_hard=np.array([2.0, 2.5]), k_gr_soft=np.array([4.0, 3.0]))
+    _, ref = _run(car, ctl, duration=1.0)
+    fast = switching_batch.switching_metrics(car, ctl, StepRoad(), duration=1.0, engine=engine)
+    np.testing.assert_allclose(fast["rms_acceleration"], ref["rms_acceleration"], rtol=1e-10)
+    np.testing.assert_allclose(fast["rms_tyre_load"], ref["rms_tyre_load"], rtol=1e-10)
+
+
 def test_fast_batch_per_design_controller_parameters():
     b_on = np.array([5.0, 14.0, 25.0])
     ctl = make_controller("switchable_inerter", b_on=b_on)

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from dihw.errors import InputError
-from dihw.vehicle.controllers import Controller, make_controller
+from dihw.vehicle.controllers import Controller, GearSwitching, Passive, make_controller
 from dihw.vehicle.design_file import LayoutDesign, VehicleDesign, build_road
 from dihw.vehicle.linear import stationary_rms
 from dihw.vehicle.metrics import STEP_METRICS, response_metrics
@@ -143,7 +143,9 @@ def evaluate_design(
     road = build_road(road_spec, speed=sim.speed, duration=sim.duration)
     n = max(car.size, controller.size)
     transient = any(m in STEP_METRICS for m in metrics)
-    fast = not transient and car.branch is None and car.gear is None and car.damper_curve is None
+    fast = not transient and car.branch is None and car.damper_curve is None
+    if fast and car.gear is not None and not isinstance(controller, GearSwitching | Passive):
+        fast = False
     if fast:
         try:
             _law(controller, car)

@@ -24,7 +24,7 @@ from dihw.vehicle import controllers as ctl
 from dihw.vehicle.controllers import Sample
 from dihw.vehicle.dp5 import dp5_step
 from dihw.vehicle.linear import linear_model
-from dihw.vehicle.parameters import QuarterCar
+from dihw.vehicle.parameters import GearMechanism, QuarterCar
 from dihw.vehicle.quarter_car_sim import _grid, _stage_heights
 from dihw.vehicle.roads import Road
 
@@ -62,6 +62,10 @@ def _law(controller: ctl.Controller, car: QuarterCar) -> tuple[int, dict[str, An
     if isinstance(controller, ctl.LimitedDisplacement):
         return 7, same | {"c_lo": controller.c_low, "c_hi": controller.c_high,
                           "threshold": controller.a}
+    if isinstance(controller, ctl.GearSwitching):
+        if car.gear is None:
+            raise InputError("controller", controller.name, "needs a gear layout")
+        return 9, same | {"k_gr_lo": controller.k_gr_soft, "k_gr_hi": controller.k_gr_hard}
     if isinstance(controller, ctl.FreePlayInerter):
         return 8, same | {"b_lo": 0.0, "b_hi": controller.b_on, "threshold": controller.a}
     raise InputError("controller", controller.name,
@@ -75,16 +79,25 @@ def _mode_matrices(car: QuarterCar, values: dict[str, Any], dt: float):
     element has two distinct modes, which are computed once and shared.
     """
     n = car.size
-    c_vals = [np.broadcast_to(values[k], (n,)) for k in ("c_lo", "c_hi")]
+    gear = car.gear is not None
+    if gear and "k_gr_lo" not in values:  # a fixed gear: both "modes" use the car's ratio
+        values = values | {"k_gr_lo": car.gear.k_gr, "k_gr_hi": car.gear.k_gr}
+    key_lo, key_hi = ("k_gr_lo", "k_gr_hi") if gear else ("c_lo", "c_hi")
+    c_vals = [np.broadcast_to(values[k], (n,)) for k in (key_lo, key_hi)]
     b_vals = [np.broadcast_to(values[k], (n,)) for k in ("b_lo", "b_hi")]
     ic_set = (0, 1) if np.any(c_vals[0] != c_vals[1]) else (0,)
     ib_set = (0, 1) if np.any(b_vals[0] != b_vals[1]) else (0,)
     combos = [(ic, ib) for ib in ib_set for ic in ic_set]
     k = len(combos)
-    c = np.stack([c_vals[ic] for ic, _ in combos], axis=1).ravel()  # design-major
+    first = np.stack([c_vals[ic] for ic, _ in combos], axis=1).ravel()  # design-major
     b = np.stack([b_vals[ib] for _, ib in combos], axis=1).ravel()
     rep = {name: np.repeat(car.broadcast(name), k) for name in ("m_s", "m_u", "k", "k_t")}
-    lin = linear_model(QuarterCar(c=c, b=b, **rep))
+    if gear:  # the switched element is the gear ratio
+        lin = linear_model(QuarterCar(c=np.repeat(car.broadcast("c"), k), b=b, **rep,
+                                      gear=GearMechanism(first, np.repeat(
+                                          car.broadcast("gear.m_gr"), k))))
+    else:
+        lin = linear_model(QuarterCar(c=first, b=b, **rep))
     a, bz = lin.a, lin.b_displacement
     phi = dp5_step(lambda _s, x: a @ x, np.broadcast_to(np.eye(4), a.shape).copy(), dt)
     unit = np.eye(6)  # column i of the response carries a unit input at stage i only
@@ -133,11 +146,12 @@ def switching_metrics(
     Parameters
     ----------
     car : QuarterCar
-        Parallel layout (no branch, gear or table damper); arrays = a batch.
+        Parallel layout, or gear layout with a passive or gear-switching law (no
+        series branch or table damper); arrays = a batch.
     controller : Controller
         A two-state law (passive, skyhook/groundhook/hybrid two-state, force
         cancellation, switchable inerter, cases 5–7, limited displacement,
-        free-play inerter); its parameters may be per-design arrays.
+        free-play inerter, gear switching); its parameters may be per-design arrays.
     road : Road
         Shared by all designs.
     speed, duration, dt : float
@@ -147,9 +161,12 @@ def switching_metrics(
     engine : str
         "auto" (numba if installed), "numba" or "numpy".
     """
-    if car.branch is not None or car.gear is not None or car.damper_curve is not None:
-        raise InputError("layout", "branch/gear/table", "the fast batch handles the parallel "
-                         "layout only; use simulate_quarter_car")
+    if car.branch is not None or car.damper_curve is not None:
+        raise InputError("layout", "branch/table", "the fast batch handles the parallel and "
+                         "gear layouts only; use simulate_quarter_car")
+    if car.gear is not None and not isinstance(controller, ctl.GearSwitching | ctl.Passive):
+        raise InputError("controller", controller.name, "with a gear layout the fast batch "
+                         "takes passive or gear_switching only; use simulate_quarter_car")
     if engine not in ("auto", "numba", "numpy"):
         raise InputError("engine", engine, "expected 'auto', 'numba' or 'numpy'")
     if engine == "numba" and not HAVE_NUMBA:
@@ -215,7 +232,12 @@ def _numpy_loop(car, controller, values, phi, gam, rows, feed, z_grid, z_stage, 
     for i in range(t.size):
         z_g = np.full(n, z_grid[i])
         s = _decide_numpy(controller, car, x, z_g, a_prev, t[i])
-        ic = ((s.c == c_hi) & (c_hi != c_lo)).astype(np.intp)
+        if s.k_gr is not None:
+            k_hi = np.broadcast_to(values["k_gr_hi"], (n,))
+            ic = ((s.k_gr == k_hi) & (k_hi != np.broadcast_to(values["k_gr_lo"], (n,))))
+            ic = ic.astype(np.intp)
+        else:
+            ic = ((s.c == c_hi) & (c_hi != c_lo)).astype(np.intp)
         mode = ic + 2 * ((s.b == b_hi) & (b_hi != np.broadcast_to(values["b_lo"], (n,))))
         a = np.einsum("nkj,nj->nk", rows[designs, mode], x) + feed[designs, mode] * z_g[:, None]
         a_prev = (a[:, 0], a[:, 1])
@@ -295,6 +317,8 @@ def _kernel_py(code, phi, gam, rows, feed, k_t, params, c_modes, z_grid, z_stage
                 ic = 1 if abs(zr) >= thr else 0
             elif code == 8:
                 ib = 1 if abs(zr) >= thr else 0
+            elif code == 9:
+                ic = 1 if x2 * (x2 - x3) > 0 else 0
             m = ic + 2 * ib
             a_s = (rows[d, m, 0, 0] * x0 + rows[d, m, 0, 1] * x1 + rows[d, m, 0, 2] * x2
                    + rows[d, m, 0, 3] * x3 + feed[d, m, 0] * zg)
