@@ -25,10 +25,11 @@ def cli() -> None:
 
 
 def _register() -> None:
-    from dihw.cli import flywheel, rig
+    from dihw.cli import flywheel, rig, vehicle
 
     cli.add_command(flywheel.group)
     cli.add_command(rig.group)
+    cli.add_command(vehicle.group)
 
 
 _register()
