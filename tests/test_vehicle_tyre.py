@@ -63,8 +63,8 @@ def test_peak_value_is_d_at_the_predicted_peak_slip():
 def test_curves_are_odd_and_vanish_without_load():
     alpha = np.linspace(-0.3, 0.3, 61)
     kappa = np.linspace(-0.5, 0.5, 61)
-    np.testing.assert_allclose(TYRE.lateral_force(-alpha, 4000.0), -TYRE.lateral_force(alpha, 4000.0),
-                               rtol=0, atol=1e-9)
+    np.testing.assert_allclose(TYRE.lateral_force(-alpha, 4000.0),
+                               -TYRE.lateral_force(alpha, 4000.0), rtol=0, atol=1e-9)
     np.testing.assert_allclose(TYRE.longitudinal_force(-kappa, 4000.0),
                                -TYRE.longitudinal_force(kappa, 4000.0), rtol=0, atol=1e-9)
     assert np.all(TYRE.lateral_force(alpha, 0.0) == 0.0)
@@ -112,11 +112,11 @@ def test_combined_slip_stays_in_the_friction_ellipse_and_keeps_small_slip_stiffn
 
 
 def test_bad_tyre_inputs():
-    with pytest.raises(InputError, match="tyre.fz"):
+    with pytest.raises(InputError, match=r"tyre\.fz"):
         TYRE.lateral_force(0.1, float("nan"))
     with pytest.raises(InputError, match="outside the 1987"):
         TYRE.lateral_force(0.1, 60000.0)
-    with pytest.raises(InputError, match="tyre.a"):
+    with pytest.raises(InputError, match=r"tyre\.a"):
         MagicFormulaTyre(a=(1.0, 2.0))
-    with pytest.raises(InputError, match="tyre.C_x"):
+    with pytest.raises(InputError, match=r"tyre\.C_x"):
         MagicFormulaTyre(C_x=2.5)

@@ -61,7 +61,7 @@ _FRACTION_TO_PERCENT = 100.0
 _MAX_LOAD_KN = 40.0
 
 
-def magic_formula(x: Any, B: Any, C: Any, D: Any, E: Any) -> np.ndarray:  # noqa: N803
+def magic_formula(x: Any, B: Any, C: Any, D: Any, E: Any) -> np.ndarray:
     """The pure-slip magic formula D sin(C atan(B x − E (B x − atan(B x)))).
 
     Parameters
@@ -78,10 +78,11 @@ def magic_formula(x: Any, B: Any, C: Any, D: Any, E: Any) -> np.ndarray:  # noqa
         The force, in the unit of ``D``.
     """
     bx = np.asarray(B) * np.asarray(x)
-    return np.asarray(D) * np.sin(np.asarray(C) * np.arctan(bx - np.asarray(E) * (bx - np.arctan(bx))))
+    shaped = bx - np.asarray(E) * (bx - np.arctan(bx))
+    return np.asarray(D) * np.sin(np.asarray(C) * np.arctan(shaped))
 
 
-def _peak_argument(C: np.ndarray, E: np.ndarray) -> np.ndarray:  # noqa: N803
+def _peak_argument(C: np.ndarray, E: np.ndarray) -> np.ndarray:
     """B·x at the peak: the root of g(y) = (1 − E) y + E atan(y) − tan(π / 2C).
 
     For E < 1, g is strictly increasing and either convex (E < 0) or concave
@@ -227,5 +228,5 @@ def _load_kn(fz: Any) -> np.ndarray:
     return np.maximum(f, 0.0)  # a lifted wheel carries no load and makes no force
 
 
-def _safe_b(bcd: np.ndarray, C: np.ndarray, D: np.ndarray) -> np.ndarray:  # noqa: N803
+def _safe_b(bcd: np.ndarray, C: np.ndarray, D: np.ndarray) -> np.ndarray:
     return np.where(D > 0, bcd / (C * np.where(D > 0, D, 1.0)), 0.0)

@@ -1,0 +1,662 @@
+"""Seven-degree-of-freedom full-car ride model with per-corner inerters and controllers.
+
+Coordinates q = (z, φ, θ, z_FL, z_FR, z_RL, z_RR): heave of the sprung
+centre of mass (m, up), roll (rad, positive lifts the left side), pitch
+(rad, positive lowers the nose), and the four wheel heights (m), all
+measured from static equilibrium. Corner i sits at (x_i, y_i) = (±l, ±t)
+(x forward, y left), so the body above it moves by z + y_i φ − x_i θ
+(small angles). Each corner has a spring k_i, a damper c_i and a parallel
+inerter b_i between wheel and body, and a linear tyre k_t,i to the road:
+
+    F_i = k_i δ_i + c_i δ̇_i + b_i δ̈_i,   δ_i = z_u,i − z_s,i,
+    (M₀ + Sᵀ B S) q̈ + Sᵀ C S q̇ + (Sᵀ K S + E K_t Eᵀ) q = E K_t z_g,
+
+with S = [−G | I] mapping q to the deflections δ. The inerter enters the
+mass matrix, so the model is linear and has the state-space form of
+:func:`state_space` whenever c and b are constant.
+
+A controller is a callable ``controller(t, corner) -> (c, b)`` given a
+:class:`CornerState`; it returns per-corner damping (N·s/m) and inertance
+(kg), each broadcastable to (n_batch, 4). It is called once per step and its
+settings are held over the step (all Dormand–Prince stages). Because an
+acceleration-based law would otherwise be an algebraic loop, the relative
+acceleration it sees is the one recorded at the previous output sample
+(zero at t = 0).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+
+__all__ = [
+    "CORNERS",
+    "CornerState",
+    "FullCar",
+    "FullCarResult",
+    "LinearFullCar",
+    "corner_geometry",
+    "dp5_step",
+    "full_car_from_mapping",
+    "load_full_car",
+    "road_function",
+    "simulate_full_car",
+    "state_space",
+]
+
+#: Wheel order used by every per-corner array.
+CORNERS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
+GRAVITY = 9.80665  # m/s²
+
+# Dormand–Prince 5(4) tableau; only the fifth-order solution is used (fixed step).
+_DP_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0)
+_DP_A = (
+    (),
+    (1 / 5,),
+    (3 / 40, 9 / 40),
+    (44 / 45, -56 / 15, 32 / 9),
+    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+)
+_DP_B = (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84)
+
+
+def dp5_step(f: Callable[[float, np.ndarray], np.ndarray], t: float, x: np.ndarray, h: float,
+             k1: np.ndarray | None = None) -> np.ndarray:
+    """One fixed Dormand–Prince fifth-order step of ẋ = f(t, x).
+
+    Parameters
+    ----------
+    f : callable
+        Right-hand side, ``f(t, x)`` with x of any shape.
+    t : float
+        Time at the start of the step, s.
+    x : numpy.ndarray
+        State at ``t``.
+    h : float
+        Step, s.
+    k1 : numpy.ndarray, optional
+        ``f(t, x)`` if the caller already has it.
+
+    Returns
+    -------
+    numpy.ndarray
+        The state at ``t + h``.
+    """
+    ks = [f(t, x) if k1 is None else k1]
+    for ci, row in zip(_DP_C[1:], _DP_A[1:], strict=True):
+        xi = x + h * sum(a * k for a, k in zip(row, ks, strict=False))
+        ks.append(f(t + ci * h, xi))
+    return x + h * sum(bi * k for bi, k in zip(_DP_B, ks, strict=True) if bi != 0.0)
+
+
+def _check(name: str, value: Any, *, positive: bool | None = True) -> np.ndarray:
+    """Finite array; ``positive`` True: > 0, False: ≥ 0, None: any sign."""
+    arr = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise InputError(name, value, "must be finite")
+    if positive is None:
+        return arr
+    if positive and np.any(arr <= 0):
+        raise InputError(name, value, "must be positive")
+    if not positive and np.any(arr < 0):
+        raise InputError(name, value, "must not be negative")
+    return arr
+
+
+def _per_corner(name: str, value: Any, *, positive: bool) -> np.ndarray:
+    arr = _check(name, value, positive=positive)
+    arr = np.broadcast_to(arr, (4,)) if arr.ndim == 0 else arr
+    if arr.shape != (4,):
+        raise InputError(name, value, "expected a scalar or 4 values (FL, FR, RL, RR)")
+    return np.array(arr, dtype=float)
+
+
+@dataclass(frozen=True, eq=False)
+class FullCar:
+    """Parameters of the 7-DOF ride model (SI units).
+
+    Parameters
+    ----------
+    m_s : float
+        Sprung mass, kg.
+    I_x, I_y, I_z : float
+        Roll, pitch and yaw inertia of the sprung body, kg·m² (I_z is used by
+        the handling model only, as the whole car's yaw inertia).
+    m_u, k, c, b, k_t : array_like, shape (4,)
+        Per corner (FL, FR, RL, RR): unsprung mass (kg), spring (N/m),
+        damper (N·s/m), parallel inertance (kg), tyre stiffness (N/m).
+    half_track : float
+        Half of the track, m (both axles).
+    l_f, l_r : float
+        Distances of the front and rear axles from the sprung centre of mass, m.
+    h_cg : float, optional
+        Height of the sprung centre of mass above the ground, m (handling only).
+    """
+
+    m_s: float
+    I_x: float
+    I_y: float
+    I_z: float
+    m_u: np.ndarray
+    k: np.ndarray
+    c: np.ndarray
+    b: np.ndarray
+    k_t: np.ndarray
+    half_track: float
+    l_f: float
+    l_r: float
+    h_cg: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("m_s", "I_x", "I_y", "I_z", "half_track", "l_f", "l_r"):
+            object.__setattr__(self, name, float(_check(f"full_car.{name}", getattr(self, name))))
+        for name, positive in (("m_u", True), ("k", True), ("c", False), ("b", False),
+                               ("k_t", True)):
+            arr = _per_corner(f"full_car.{name}", getattr(self, name), positive=positive)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        if self.h_cg is not None:
+            object.__setattr__(self, "h_cg", float(_check("full_car.h_cg", self.h_cg)))
+
+    @classmethod
+    def from_axles(cls, *, m_s: float, I_x: float, I_y: float, I_z: float, m_uf: float,
+                   m_ur: float, k_f: float, k_r: float, c_f: float, c_r: float, k_t: float,
+                   half_track: float, l_f: float, l_r: float, b_f: float = 0.0,
+                   b_r: float = 0.0, h_cg: float | None = None) -> FullCar:
+        """Build a left/right symmetric car from front and rear axle values (SI)."""
+        def pair(front: float, rear: float) -> list[float]:
+            return [front, front, rear, rear]
+
+        return cls(m_s=m_s, I_x=I_x, I_y=I_y, I_z=I_z, m_u=pair(m_uf, m_ur), k=pair(k_f, k_r),
+                   c=pair(c_f, c_r), b=pair(b_f, b_r), k_t=pair(k_t, k_t),
+                   half_track=half_track, l_f=l_f, l_r=l_r, h_cg=h_cg)
+
+    def replace(self, **changes: Any) -> FullCar:
+        """A copy with some fields changed."""
+        fields = {name: getattr(self, name) for name in self.__dataclass_fields__}
+        unknown = set(changes) - set(fields)
+        if unknown:
+            raise InputError("full_car", sorted(unknown), "unknown parameter names")
+        fields.update(changes)
+        return FullCar(**fields)
+
+    # --- assembled matrices ----------------------------------------------------
+    @property
+    def wheelbase(self) -> float:
+        """l_f + l_r, m."""
+        return self.l_f + self.l_r
+
+    @property
+    def geometry(self) -> np.ndarray:
+        """G (4, 3): body corner heights = G (z, φ, θ)."""
+        return corner_geometry(self.half_track, self.l_f, self.l_r)
+
+    @property
+    def deflection_map(self) -> np.ndarray:
+        """S (4, 7): suspension deflections δ = z_u − z_s = S q."""
+        return np.hstack([-self.geometry, np.eye(4)])
+
+    def mass_matrix(self, b: Any = None) -> np.ndarray:
+        """M₀ + Sᵀ diag(b) S, (..., 7, 7), kg and kg·m²; ``b`` defaults to the car's."""
+        b = self.b if b is None else np.asarray(b, dtype=float)
+        m0 = np.diag([self.m_s, self.I_x, self.I_y, *self.m_u])
+        s = self.deflection_map
+        return m0 + np.einsum("ji,...j,jk->...ik", s, b, s)
+
+    def damping_matrix(self, c: Any = None) -> np.ndarray:
+        """Sᵀ diag(c) S, (..., 7, 7); ``c`` defaults to the car's."""
+        c = self.c if c is None else np.asarray(c, dtype=float)
+        s = self.deflection_map
+        return np.einsum("ji,...j,jk->...ik", s, c, s)
+
+    def stiffness_matrix(self) -> np.ndarray:
+        """Sᵀ diag(k) S + E diag(k_t) Eᵀ, (7, 7), N/m and N·m/rad."""
+        s = self.deflection_map
+        kt = np.zeros((7, 7))
+        kt[3:, 3:] = np.diag(self.k_t)
+        return s.T @ np.diag(self.k) @ s + kt
+
+    def road_matrix(self) -> np.ndarray:
+        """E diag(k_t), (7, 4): generalised force per metre of road height, N/m."""
+        e = np.zeros((7, 4))
+        e[3:, :] = np.diag(self.k_t)
+        return e
+
+    def static_equilibrium(self, g: float = GRAVITY) -> dict[str, np.ndarray]:
+        """Deflections and forces under gravity, measured from the unloaded springs.
+
+        Returns
+        -------
+        dict
+            ``q`` (7,) static coordinates (m, rad), ``spring_force`` (4,) N
+            compressive, ``tyre_load`` (4,) N.
+        """
+        weight = -g * np.array([self.m_s, 0.0, 0.0, *self.m_u])
+        q = np.linalg.solve(self.stiffness_matrix(), weight)
+        return {"q": q, "spring_force": self.k * (self.deflection_map @ q),
+                "tyre_load": -self.k_t * q[3:]}
+
+    def modal_frequencies(self) -> tuple[np.ndarray, np.ndarray]:
+        """Undamped natural frequencies (Hz, ascending) and mass-normalised mode shapes (7, 7)."""
+        from scipy.linalg import eigh
+
+        lam, modes = eigh(self.stiffness_matrix(), self.mass_matrix())
+        return np.sqrt(lam) / (2.0 * math.pi), modes
+
+
+def corner_geometry(half_track: float, l_f: float, l_r: float) -> np.ndarray:
+    """Rows (1, y_i, −x_i) of the corners FL, FR, RL, RR, (4, 3)."""
+    x = np.array([l_f, l_f, -l_r, -l_r])
+    y = np.array([half_track, -half_track, half_track, -half_track])
+    return np.column_stack([np.ones(4), y, -x])
+
+
+@dataclass(frozen=True)
+class CornerState:
+    """What a per-corner controller sees at the start of a step (arrays (n_batch, 4)).
+
+    Attributes
+    ----------
+    rel_disp, rel_vel : numpy.ndarray
+        δ = z_u − z_s (m) and δ̇ (m/s).
+    rel_acc : numpy.ndarray
+        δ̈ at the previous output sample (m/s²), zero at t = 0.
+    body_vel, wheel_vel : numpy.ndarray
+        Velocity of the body above the corner, ż_s (m/s), and of the wheel, ż_u (m/s).
+    body_disp, wheel_disp : numpy.ndarray
+        z_s and z_u, m.
+    """
+
+    rel_disp: np.ndarray
+    rel_vel: np.ndarray
+    rel_acc: np.ndarray
+    body_vel: np.ndarray
+    wheel_vel: np.ndarray
+    body_disp: np.ndarray
+    wheel_disp: np.ndarray
+
+
+Controller = Callable[[float, CornerState], tuple[Any, Any]]
+
+
+def road_function(road: Any, n_samples: int, dt: float,
+                  batch: int | None = None) -> Callable[[float], np.ndarray]:
+    """Turn a road input into z_g(t) -> (n_batch, 4) heights, m.
+
+    Parameters
+    ----------
+    road : None, callable or array_like
+        ``None`` (flat), a callable ``t -> (4,) or (n_batch, 4)``, or heights
+        sampled at the simulation step, shape (n, 4) or (n_batch, n, 4), row j
+        at t = j dt (linear in between); n must be at least ``n_samples``.
+    n_samples : int
+        Number of output samples (steps + 1).
+    dt : float
+        Step, s.
+    batch : int, optional
+        Batch size the callable's output is broadcast to.
+    """
+    if road is None:
+        return lambda t: np.zeros((1, 4))
+    if callable(road):
+        def call(t: float) -> np.ndarray:
+            z = np.asarray(road(t), dtype=float)
+            return z.reshape(1, 4) if z.ndim == 1 else z
+        z0 = call(0.0)
+        if z0.shape[-1] != 4 or z0.ndim != 2:
+            raise InputError("road", f"callable returning shape {np.shape(road(0.0))}",
+                             "must return 4 heights (FL, FR, RL, RR) or (n_batch, 4)")
+        return call
+    z = np.asarray(road, dtype=float)
+    if z.ndim == 2:
+        z = z[None]
+    if z.ndim != 3 or z.shape[-1] != 4:
+        raise InputError("road", f"array of shape {np.shape(road)}",
+                         "expected (n_samples, 4) or (n_batch, n_samples, 4) heights, m")
+    if not np.all(np.isfinite(z)):
+        raise InputError("road", "array", "contains non-finite heights")
+    if z.shape[1] < n_samples:
+        raise InputError("road", f"{z.shape[1]} samples",
+                         f"is shorter than the simulation ({n_samples} samples at dt = {dt:g} s)")
+    n_last = z.shape[1] - 1
+
+    def interp(t: float) -> np.ndarray:
+        s = t / dt
+        j = min(math.floor(s + 1e-9), n_last - 1)
+        w = s - j
+        return (1.0 - w) * z[:, j] + w * z[:, j + 1]
+
+    return interp
+
+
+@dataclass(frozen=True)
+class FullCarResult:
+    """Time histories of a full-car run. Arrays carry a leading batch axis (n_batch, n, ...).
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Sample times, s.
+    q, qd, qdd : numpy.ndarray
+        Coordinates, velocities and accelerations, (n_batch, n, 7), SI.
+    road : numpy.ndarray
+        Road heights under the wheels, (n_batch, n, 4), m.
+    c, b : numpy.ndarray
+        Damping (N·s/m) and inertance (kg) in force over the step starting at each sample.
+    car : FullCar
+        The car simulated.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    road: np.ndarray
+    c: np.ndarray
+    b: np.ndarray
+    car: FullCar
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """Suspension deflection δ = z_u − z_s per corner, m."""
+        return self.q @ self.car.deflection_map.T
+
+    @property
+    def tyre_load(self) -> np.ndarray:
+        """Dynamic tyre load k_t (z_g − z_u) per corner, N (positive pressing down)."""
+        return self.car.k_t * (self.road - self.q[..., 3:])
+
+    @property
+    def body_corner(self) -> np.ndarray:
+        """Body height above each corner, m."""
+        return self.q[..., :3] @ self.car.geometry.T
+
+    def energy(self) -> np.ndarray:
+        """Kinetic plus elastic energy (J) of the model at each sample, (n_batch, n).
+
+        Uses the inertance in force at each sample, so it is a conserved
+        quantity only for constant b.
+        """
+        m = self.car.mass_matrix(self.b)
+        kin = 0.5 * np.einsum("...i,...ij,...j->...", self.qd, m, self.qd)
+        s = self.car.deflection_map
+        spring = 0.5 * np.sum(self.car.k * (self.q @ s.T) ** 2, axis=-1)
+        tyre = 0.5 * np.sum(self.car.k_t * (self.q[..., 3:] - self.road) ** 2, axis=-1)
+        return kin + spring + tyre
+
+    def summary(self) -> dict[str, Any]:
+        """RMS and peak values over the whole run (first batch member), SI units."""
+        def rms(x: np.ndarray) -> np.ndarray:
+            return np.sqrt(np.mean(x**2, axis=0))
+
+        return {
+            "rms_heave_acceleration_m_s2": float(rms(self.qdd[0, :, 0])),
+            "rms_roll_acceleration_rad_s2": float(rms(self.qdd[0, :, 1])),
+            "rms_pitch_acceleration_rad_s2": float(rms(self.qdd[0, :, 2])),
+            "peak_roll_rad": float(np.max(np.abs(self.q[0, :, 1]))),
+            "peak_pitch_rad": float(np.max(np.abs(self.q[0, :, 2]))),
+            "rms_tyre_load_N": dict(zip(CORNERS, rms(self.tyre_load[0]).tolist(), strict=True)),
+            "rms_deflection_m": dict(zip(CORNERS, rms(self.deflection[0]).tolist(), strict=True)),
+        }
+
+    def to_frame(self, member: int = 0) -> Any:
+        """One batch member as a pandas DataFrame with units in the column names."""
+        import pandas as pd
+
+        cols: dict[str, np.ndarray] = {"time_s": self.t}
+        for j, name in enumerate(("heave_m", "roll_rad", "pitch_rad")):
+            cols[name] = self.q[member, :, j]
+        cols["heave_acceleration_m_s2"] = self.qdd[member, :, 0]
+        for i, corner in enumerate(CORNERS):
+            cols[f"wheel_{corner}_m"] = self.q[member, :, 3 + i]
+            cols[f"road_{corner}_m"] = self.road[member, :, i]
+            cols[f"deflection_{corner}_m"] = self.deflection[member, :, i]
+            cols[f"tyre_load_{corner}_N"] = self.tyre_load[member, :, i]
+        return pd.DataFrame(cols)
+
+
+def _batch_size(*arrays: Any) -> int:
+    sizes = {np.shape(a)[0] for a in arrays if a is not None and np.ndim(a) >= 2}
+    if len(sizes) > 1:
+        raise InputError("batch", sorted(sizes), "inputs disagree on the batch size")
+    return sizes.pop() if sizes else 1
+
+
+def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt: float = 1e-3,
+                      *, controller: Controller | None = None, c: Any = None, b: Any = None,
+                      x0: Any = None) -> FullCarResult:
+    """Simulate the 7-DOF ride model with fixed-step Dormand–Prince 5.
+
+    Parameters
+    ----------
+    car : FullCar
+        The car.
+    road : None, callable or array_like
+        Road heights under FL, FR, RL, RR, m (see :func:`road_function`).
+    duration : float
+        Simulated time, s.
+    dt : float
+        Fixed step and output sample interval, s (the study used 1 ms).
+    controller : callable, optional
+        ``controller(t, CornerState) -> (c, b)`` per corner, held over each step.
+    c, b : array_like, optional
+        Passive damping (N·s/m) and inertance (kg), (4,) or (n_batch, 4):
+        a batch of designs; default the car's.
+    x0 : array_like, optional
+        Initial (q, q̇), (14,) or (n_batch, 14); default static equilibrium.
+
+    Returns
+    -------
+    FullCarResult
+    """
+    duration = float(_check("duration", duration))
+    dt = float(_check("dt", dt))
+    n_steps = round(duration / dt)
+    if n_steps < 1 or abs(n_steps * dt - duration) > 1e-9 * max(duration, 1.0):
+        raise InputError("duration", duration, f"must be a positive multiple of dt = {dt:g} s")
+    c_des = car.c if c is None else _check("c", c, positive=False)
+    b_des = car.b if b is None else _check("b", b, positive=False)
+    for name, arr in (("c", c_des), ("b", b_des)):
+        if arr.shape[-1] != 4 or arr.ndim > 2:
+            raise InputError(name, arr.shape, "expected shape (4,) or (n_batch, 4)")
+    road_arr = None if road is None or callable(road) else np.asarray(road, dtype=float)
+    n_batch = _batch_size(c_des, b_des, x0,
+                          road_arr if road_arr is not None and road_arr.ndim == 3 else None)
+    n = n_steps + 1
+    zg = road_function(road, n, dt)
+    x = np.zeros((n_batch, 14)) if x0 is None else np.broadcast_to(
+        _check("x0", x0, positive=None), (n_batch, 14)).copy()
+
+    kmat = car.stiffness_matrix()
+    emat = car.road_matrix()
+    geo = car.geometry
+    c_now = np.broadcast_to(c_des, (n_batch, 4)).copy()
+    b_now = np.broadcast_to(b_des, (n_batch, 4)).copy()
+
+    def operators(cc: np.ndarray, bb: np.ndarray) -> tuple[np.ndarray, ...]:
+        minv = np.linalg.inv(car.mass_matrix(bb))
+        return -minv @ kmat, -minv @ car.damping_matrix(cc), minv @ emat
+
+    ak, ac, ae = operators(c_now, b_now)
+
+    def rhs(t: float, xs: np.ndarray) -> np.ndarray:
+        q, qd = xs[:, :7], xs[:, 7:]
+        qdd = (np.einsum("bij,bj->bi", ak, q) + np.einsum("bij,bj->bi", ac, qd)
+               + np.einsum("bij,bj->bi", ae, np.broadcast_to(zg(t), (n_batch, 4))))
+        return np.concatenate([qd, qdd], axis=1)
+
+    out_x = np.empty((n_batch, n, 14))
+    out_a = np.empty((n_batch, n, 7))
+    out_c = np.empty((n_batch, n, 4))
+    out_b = np.empty((n_batch, n, 4))
+    rel_acc_prev = np.zeros((n_batch, 4))
+    for j in range(n):
+        t = j * dt
+        if controller is not None:
+            q, qd = x[:, :7], x[:, 7:]
+            zs, zsd = q[:, :3] @ geo.T, qd[:, :3] @ geo.T
+            state = CornerState(rel_disp=q[:, 3:] - zs, rel_vel=qd[:, 3:] - zsd,
+                                rel_acc=rel_acc_prev, body_vel=zsd, wheel_vel=qd[:, 3:],
+                                body_disp=zs, wheel_disp=q[:, 3:])
+            cc, bb = controller(t, state)
+            cc = np.broadcast_to(np.asarray(cc, dtype=float), (n_batch, 4))
+            bb = np.broadcast_to(np.asarray(bb, dtype=float), (n_batch, 4))
+            if np.any(cc < 0) or np.any(bb < 0) or not np.all(np.isfinite(cc + bb)):
+                raise InputError("controller", f"c={cc.min():g}, b={bb.min():g} at t={t:g}",
+                                 "must return finite, non-negative damping and inertance")
+            if not (np.array_equal(cc, c_now) and np.array_equal(bb, b_now)):
+                c_now, b_now = cc.copy(), bb.copy()
+                ak, ac, ae = operators(c_now, b_now)
+        k1 = rhs(t, x)
+        out_x[:, j], out_a[:, j], out_c[:, j], out_b[:, j] = x, k1[:, 7:], c_now, b_now
+        rel_acc_prev = k1[:, 7 + 3:] - k1[:, 7:10] @ geo.T
+        if j < n - 1:
+            x = dp5_step(rhs, t, x, dt, k1)
+    t_grid = np.arange(n) * dt
+    road_hist = np.stack([np.broadcast_to(zg(t), (n_batch, 4)) for t in t_grid], axis=1)
+    return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
+                         road=road_hist, c=out_c, b=out_b, car=car)
+
+
+# --- design files ---------------------------------------------------------------
+def _full_car_model() -> type:
+    from dihw.io.schema import FrozenModel, Quantity
+
+    class FullCarFile(FrozenModel):
+        m_s: Quantity("mass")
+        I_x: Quantity("inertia")
+        I_y: Quantity("inertia")
+        I_z: Quantity("inertia")
+        m_uf: Quantity("mass")
+        m_ur: Quantity("mass")
+        k_f: Quantity("stiffness")
+        k_r: Quantity("stiffness")
+        c_f: Quantity("damping")
+        c_r: Quantity("damping")
+        k_t: Quantity("stiffness")
+        half_track: Quantity("length")
+        l_f: Quantity("length")
+        l_r: Quantity("length")
+        b_f: Quantity("mass") = 0.0
+        b_r: Quantity("mass") = 0.0
+        h_cg: Quantity("length") | None = None
+
+    return FullCarFile
+
+
+def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
+    """Build a :class:`FullCar` from a ``[full_car]`` table (numbers SI or unit strings).
+
+    Keys: m_s, I_x, I_y, I_z, m_uf, m_ur, k_f, k_r, c_f, c_r, k_t, half_track,
+    l_f, l_r, and optionally b_f, b_r (parallel inertance, kg) and h_cg (m).
+    """
+    from dihw.io.schema import validate
+
+    model = validate(_full_car_model(), data, where)
+    values = model.model_dump()
+    for key, value in values.items():
+        if value is None:
+            continue
+        if key in ("c_f", "c_r", "b_f", "b_r"):
+            if value < 0:
+                raise InputError(f"{where}.{key}", value, "must not be negative")
+        elif value <= 0:
+            raise InputError(f"{where}.{key}", value, "must be positive")
+    return FullCar.from_axles(**values)
+
+
+def load_full_car(path: Any) -> FullCar:
+    """Read the ``[full_car]`` table of a TOML design file into a :class:`FullCar`."""
+    from dihw.io.toml_file import load_toml
+
+    data = load_toml(path)
+    if "full_car" not in data:
+        raise InputError("file", str(path), "has no [full_car] table")
+    return full_car_from_mapping(data["full_car"], where=f"{path}:full_car")
+
+
+# --- exact linear answers -------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class LinearFullCar:
+    """ẋ = A x + B z_g, y = C x + D z_g with x = (q, q̇) (14) and z_g the 4 road heights, m.
+
+    Attributes
+    ----------
+    A, B, C, D : numpy.ndarray
+        State-space matrices (SI).
+    outputs : tuple of str
+        Names (with units) of the rows of y: heave/roll/pitch accelerations,
+        the four deflections δ (m), the four dynamic tyre loads (N), heave (m),
+        roll and pitch (rad).
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    outputs: tuple[str, ...]
+
+    def transfer(self, omega: Any) -> np.ndarray:
+        """Frequency response H(jω) = C (jωI − A)⁻¹ B + D, (n_freq, n_out, 4), at ω (rad/s)."""
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        eye = np.eye(self.A.shape[0])
+        res = np.linalg.solve(1j * w[:, None, None] * eye - self.A, self.B)
+        return self.C @ res + self.D
+
+    def stationary_covariance(self, intensity: Any, omega_c: float) -> np.ndarray:
+        """Output covariance under road heights from filtered white noise.
+
+        Each road height obeys ż_g = −ω_c z_g + w with w white, two-sided
+        intensity matrix ``intensity`` (4, 4), m²/s (so road velocity has
+        intensity W above ω_c, the ISO 8608 n⁻² road for W = 2π² n0² G_d(n0) V).
+        Solves A P + P Aᵀ + B_w W B_wᵀ = 0 for the augmented system.
+
+        Parameters
+        ----------
+        intensity : array_like
+            W, (4, 4) or a scalar for independent wheels, m²/s.
+        omega_c : float
+            Cut-off of the shaping filter, rad/s (> 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            Covariance of the outputs, (n_out, n_out), SI.
+        """
+        from scipy.linalg import solve_continuous_lyapunov
+
+        w = np.asarray(intensity, dtype=float)
+        w = w * np.eye(4) if w.ndim == 0 else w
+        if w.shape != (4, 4) or not np.allclose(w, w.T) or np.any(np.linalg.eigvalsh(w) < -1e-15):
+            raise InputError("intensity", w.tolist(), "must be a symmetric PSD (4, 4) matrix")
+        omega_c = float(_check("omega_c", omega_c))
+        n = self.A.shape[0]
+        a = np.block([[self.A, self.B], [np.zeros((4, n)), -omega_c * np.eye(4)]])
+        bw = np.vstack([np.zeros((n, 4)), np.eye(4)])
+        p = solve_continuous_lyapunov(a, -bw @ w @ bw.T)
+        c = np.hstack([self.C, self.D])
+        return c @ p @ c.T
+
+
+def state_space(car: FullCar) -> LinearFullCar:
+    """The passive (constant c, b) 7-DOF model in state-space form."""
+    minv = np.linalg.inv(car.mass_matrix())
+    kmat, cmat, emat = car.stiffness_matrix(), car.damping_matrix(), car.road_matrix()
+    a = np.block([[np.zeros((7, 7)), np.eye(7)], [-minv @ kmat, -minv @ cmat]])
+    b = np.vstack([np.zeros((7, 4)), minv @ emat])
+    s = car.deflection_map
+    c_rows = [a[7:10], np.hstack([s, np.zeros((4, 7))]),
+              np.hstack([np.zeros((4, 3)), -np.diag(car.k_t), np.zeros((4, 7))]),
+              np.eye(3, 14)]
+    d_rows = [b[7:10], np.zeros((4, 4)), np.diag(car.k_t), np.zeros((3, 4))]
+    names = ("heave_acceleration_m_s2", "roll_acceleration_rad_s2", "pitch_acceleration_rad_s2",
+             *(f"deflection_{k}_m" for k in CORNERS), *(f"tyre_load_{k}_N" for k in CORNERS),
+             "heave_m", "roll_rad", "pitch_rad")
+    return LinearFullCar(A=a, B=b, C=np.vstack(c_rows), D=np.vstack(d_rows), outputs=names)
