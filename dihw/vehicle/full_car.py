@@ -163,7 +163,8 @@ class FullCar:
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         if self.h_cg is not None:
-            object.__setattr__(self, "h_cg", float(_check("full_car.h_cg", self.h_cg)))
+            object.__setattr__(self, "h_cg",
+                               float(_check("full_car.h_cg", self.h_cg, positive=False)))
 
     @classmethod
     def from_axles(cls, *, m_s: float, I_x: float, I_y: float, I_z: float, m_uf: float,
@@ -564,7 +565,7 @@ def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
     for key, value in values.items():
         if value is None:
             continue
-        if key in ("c_f", "c_r", "b_f", "b_r"):
+        if key in ("c_f", "c_r", "b_f", "b_r", "h_cg"):
             if value < 0:
                 raise InputError(f"{where}.{key}", value, "must not be negative")
         elif value <= 0:
