@@ -290,3 +290,60 @@ def test_full_car_rejects_non_physical_geometry():
         FullCar.from_axles(m_s=1380, I_x=380, I_y=2444, I_z=1500, m_uf=40.5, m_ur=45.4,
                            k_f=17000, k_r=22000, c_f=1500, c_r=1500, k_t=192000,
                            half_track=0.0, l_f=1.25, l_r=1.51)
+
+
+# --- CLI (a throwaway group: the vehicle group is assembled on another branch) -------------
+def _cli():
+    import click
+
+    from dihw.cli.vehicle_full import commands
+
+    @click.group()
+    def vehicle():
+        pass
+
+    for cmd in commands:
+        vehicle.add_command(cmd)
+    return vehicle
+
+
+def _run(args):
+    from click.testing import CliRunner
+
+    return CliRunner().invoke(_cli(), args, catch_exceptions=False)
+
+
+def test_cli_fullcar_json_and_files(tmp_path):
+    import json
+
+    car_file = str(DATA / "full_car_study.toml")
+    res = _run(["fullcar", car_file, "--wheels", "front", "--duration", "1", "--json",
+                "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    report = json.loads(res.output)
+    api = simulate_full_car(STUDY, step_road(0.1, [0, 1], 1001), duration=1.0).summary()
+    assert report["rms_heave_acceleration_m_s2"] == pytest.approx(
+        api["rms_heave_acceleration_m_s2"], rel=1e-12)
+    assert report["peak_roll_rad"] < 1e-15
+    np.testing.assert_allclose(report["modal_frequencies_Hz"], STUDY.modal_frequencies()[0],
+                               rtol=1e-6)
+    header = (tmp_path / "fullcar.csv").read_text().splitlines()[0]
+    assert "time_s" in header and "tyre_load_FL_N" in header
+    assert (tmp_path / "fullcar.png").stat().st_size > 1000
+
+
+def test_cli_handling_and_errors(tmp_path):
+    import json
+
+    car_file = str(DATA / "full_car_study.toml")
+    res = _run(["handling", car_file, "--steer-deg", "0.5", "--duration", "1", "--dt", "0.002",
+                "--t-start", "0.1", "--json"])
+    assert res.exit_code == 0, res.output
+    report = json.loads(res.output)
+    assert report["final_speed_m_s"] == pytest.approx(20.0)
+    assert report["understeer_gradient_rad_per_m_s2"] > 0
+    assert 0 < report["final_yaw_rate_rad_s"] < 1.05 * report["linear_steady_yaw_rate_rad_s"]
+    with pytest.raises(InputError, match="speed"):
+        _run(["handling", car_file, "--speed", "0", "--duration", "0.01"])
+    with pytest.raises(InputError, match="file"):
+        _run(["fullcar", str(tmp_path / "missing.toml")])

@@ -273,6 +273,10 @@ class CornerState:
         Velocity of the body above the corner, ż_s (m/s), and of the wheel, ż_u (m/s).
     body_disp, wheel_disp : numpy.ndarray
         z_s and z_u, m.
+    body_acc, wheel_acc : numpy.ndarray
+        z̈_s and z̈_u at the previous output sample (m/s²), zero at t = 0.
+    road : numpy.ndarray
+        Road height under the wheel, z_g, m.
     """
 
     rel_disp: np.ndarray
@@ -282,6 +286,9 @@ class CornerState:
     wheel_vel: np.ndarray
     body_disp: np.ndarray
     wheel_disp: np.ndarray
+    body_acc: np.ndarray
+    wheel_acc: np.ndarray
+    road: np.ndarray
 
 
 Controller = Callable[[float, CornerState], tuple[Any, Any]]
@@ -497,15 +504,18 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     out_a = np.empty((n_batch, n, 7))
     out_c = np.empty((n_batch, n, 4))
     out_b = np.empty((n_batch, n, 4))
-    rel_acc_prev = np.zeros((n_batch, 4))
+    body_acc_prev = np.zeros((n_batch, 4))
+    wheel_acc_prev = np.zeros((n_batch, 4))
     for j in range(n):
         t = j * dt
         if controller is not None:
             q, qd = x[:, :7], x[:, 7:]
             zs, zsd = q[:, :3] @ geo.T, qd[:, :3] @ geo.T
             state = CornerState(rel_disp=q[:, 3:] - zs, rel_vel=qd[:, 3:] - zsd,
-                                rel_acc=rel_acc_prev, body_vel=zsd, wheel_vel=qd[:, 3:],
-                                body_disp=zs, wheel_disp=q[:, 3:])
+                                rel_acc=wheel_acc_prev - body_acc_prev, body_vel=zsd,
+                                wheel_vel=qd[:, 3:], body_disp=zs, wheel_disp=q[:, 3:],
+                                body_acc=body_acc_prev, wheel_acc=wheel_acc_prev,
+                                road=np.broadcast_to(zg(t), (n_batch, 4)))
             cc, bb = controller(t, state)
             cc = np.broadcast_to(np.asarray(cc, dtype=float), (n_batch, 4))
             bb = np.broadcast_to(np.asarray(bb, dtype=float), (n_batch, 4))
@@ -517,7 +527,7 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
                 ak, ac, ae = operators(c_now, b_now)
         k1 = rhs(t, x)
         out_x[:, j], out_a[:, j], out_c[:, j], out_b[:, j] = x, k1[:, 7:], c_now, b_now
-        rel_acc_prev = k1[:, 7 + 3:] - k1[:, 7:10] @ geo.T
+        body_acc_prev, wheel_acc_prev = k1[:, 7:10] @ geo.T, k1[:, 10:]
         if j < n - 1:
             x = dp5_step(rhs, t, x, dt, k1)
     t_grid = np.arange(n) * dt

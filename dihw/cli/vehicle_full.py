@@ -1,0 +1,165 @@
+"""``dihw vehicle fullcar`` and ``dihw vehicle handling``: thin layer over the full-car models.
+
+The commands are exposed as :data:`commands` for the ``vehicle`` group to add.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import click
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.vehicle.full_car import CORNERS, load_full_car, simulate_full_car
+from dihw.vehicle.handling import linear_bicycle, simulate_handling, sine_steer, step_steer
+
+__all__ = ["commands", "fullcar", "handling"]
+
+_WHEEL_SETS = {"all": [0, 1, 2, 3], "front": [0, 1], "rear": [2, 3], "left": [0, 2],
+               "right": [1, 3], "warp": [0, 3], **{c: [i] for i, c in enumerate(CORNERS)}}
+
+
+def _road(kind: str, height: float, frequency: float, wheels: str, t_start: float,
+          n: int, dt: float) -> np.ndarray:
+    """Road heights (n, 4), m: a step or a sine on the chosen wheels."""
+    t = np.arange(n) * dt
+    if kind == "step":
+        profile = np.where(t >= t_start, height, 0.0)
+    else:
+        if not frequency > 0:
+            raise InputError("--frequency", frequency, "must be a positive number of Hz")
+        profile = np.where(t >= t_start, height * np.sin(2 * math.pi * frequency * (t - t_start)),
+                           0.0)
+    road = np.zeros((n, 4))
+    road[:, _WHEEL_SETS[wheels]] = profile[:, None]
+    return road
+
+
+def _write(out: str, stem: str, frame, columns: list[str], ylabel: str) -> list[str]:
+    from dihw.io.atomic import atomic_path
+
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    csv_path, png_path = folder / f"{stem}.csv", folder / f"{stem}.png"
+    with atomic_path(csv_path) as tmp:
+        frame.to_csv(tmp, index=False)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for col in columns:
+        ax.plot(frame["time_s"], frame[col], label=col)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    with atomic_path(png_path) as tmp:
+        fig.savefig(tmp, format="png", dpi=120)
+    plt.close(fig)
+    return [str(csv_path), str(png_path)]
+
+
+def _emit(report: dict, as_json: bool) -> None:
+    if as_json:
+        click.echo(json.dumps(report, indent=2))
+        return
+    for key, value in report.items():
+        if isinstance(value, dict):
+            value = ", ".join(f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}"
+                              for k, v in value.items())
+        elif isinstance(value, float):
+            value = f"{value:.6g}"
+        click.echo(f"{key}: {value}")
+
+
+@click.command("fullcar")
+@click.argument("car_file", type=click.Path(dir_okay=False))
+@click.option("--road", "road_kind", type=click.Choice(["step", "sine"]), default="step",
+              show_default=True, help="Road input shape.")
+@click.option("--height", type=float, default=0.1, show_default=True,
+              help="Step height or sine amplitude, m.")
+@click.option("--frequency", type=float, default=1.0, show_default=True,
+              help="Sine frequency, Hz.")
+@click.option("--wheels", type=click.Choice(list(_WHEEL_SETS)), default="FL", show_default=True,
+              help="Wheels that see the input.")
+@click.option("--t-start", type=float, default=0.0, show_default=True, help="Input start, s.")
+@click.option("--duration", type=float, default=5.0, show_default=True, help="Simulated time, s.")
+@click.option("--dt", type=float, default=1e-3, show_default=True, help="DP5 step, s.")
+@click.option("--b-front", type=float, default=None, help="Front parallel inertance, kg.")
+@click.option("--b-rear", type=float, default=None, help="Rear parallel inertance, kg.")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Folder for fullcar.csv and fullcar.png.")
+def fullcar(car_file: str, road_kind: str, height: float, frequency: float, wheels: str,
+            t_start: float, duration: float, dt: float, b_front: float | None,
+            b_rear: float | None, as_json: bool, out: str | None) -> None:
+    """Simulate the 7-DOF ride model of CAR_FILE ([full_car] table) over a step or sine road."""
+    car = load_full_car(car_file)
+    if b_front is not None or b_rear is not None:
+        bf = car.b[0] if b_front is None else b_front
+        br = car.b[2] if b_rear is None else b_rear
+        car = car.replace(b=[bf, bf, br, br])
+    if not (dt > 0 and duration > 0):
+        raise InputError("--duration", duration, "duration and dt must be positive")
+    n = round(duration / dt) + 1
+    res = simulate_full_car(car, _road(road_kind, height, frequency, wheels, t_start, n, dt),
+                            duration=duration, dt=dt)
+    freqs, _ = car.modal_frequencies()
+    report = {**res.summary(), "modal_frequencies_Hz": [round(float(f), 6) for f in freqs]}
+    if out:
+        cols = ["heave_m", *(f"deflection_{c}_m" for c in CORNERS)]
+        report["files"] = _write(out, "fullcar", res.to_frame(), cols, "displacement (m)")
+    _emit(report, as_json)
+
+
+@click.command("handling")
+@click.argument("car_file", type=click.Path(dir_okay=False))
+@click.option("--manoeuvre", type=click.Choice(["step", "sine"]), default="step",
+              show_default=True, help="Steering input.")
+@click.option("--steer-deg", type=float, default=1.0, show_default=True,
+              help="Front road-wheel angle (step) or amplitude (sine), degrees.")
+@click.option("--speed", type=float, default=20.0, show_default=True, help="Speed, m/s.")
+@click.option("--frequency", type=float, default=0.5, show_default=True,
+              help="Sine-steer frequency, Hz.")
+@click.option("--ramp", type=float, default=0.1, show_default=True, help="Step ramp time, s.")
+@click.option("--t-start", type=float, default=0.5, show_default=True,
+              help="Start of the steer input, s.")
+@click.option("--h-cg", type=float, default=None,
+              help="Centre-of-mass height, m (overrides the file's h_cg).")
+@click.option("--coast", is_flag=True, help="Let the speed fall instead of holding it.")
+@click.option("--duration", type=float, default=5.0, show_default=True, help="Simulated time, s.")
+@click.option("--dt", type=float, default=1e-3, show_default=True, help="DP5 step, s.")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Folder for handling.csv and handling.png.")
+def handling(car_file: str, manoeuvre: str, steer_deg: float, speed: float, frequency: float,
+             ramp: float, t_start: float, h_cg: float | None, coast: bool, duration: float,
+             dt: float, as_json: bool, out: str | None) -> None:
+    """Step- or sine-steer manoeuvre of the 10-DOF handling model with magic-formula tyres."""
+    car = load_full_car(car_file)
+    if h_cg is not None:
+        car = car.replace(h_cg=h_cg)
+    amplitude = math.radians(steer_deg)
+    steer = (step_steer(amplitude, t_start, ramp) if manoeuvre == "step"
+             else sine_steer(amplitude, frequency, t_start))
+    res = simulate_handling(car, steer, speed, duration=duration, dt=dt, hold_speed=not coast)
+    bicycle = linear_bicycle(car, speed)
+    report = {
+        **res.summary(),
+        "understeer_gradient_rad_per_m_s2": bicycle.understeer_gradient,
+        "linear_steady_yaw_rate_rad_s": float(bicycle.steady_yaw_rate(amplitude)),
+    }
+    if out:
+        cols = ["yaw_rate_rad_s", "roll_rad", "steer_rad"]
+        report["files"] = _write(out, "handling", res.to_frame(), cols, "rad, rad/s")
+    _emit(report, as_json)
+
+
+#: Commands for the ``dihw vehicle`` group.
+commands = [fullcar, handling]
