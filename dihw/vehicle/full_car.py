@@ -484,26 +484,31 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
 
     kmat = car.stiffness_matrix()
     emat = car.road_matrix()
+    s_map = car.deflection_map
     geo = car.geometry
     c_now = np.broadcast_to(c_des, (n_batch, 4)).copy()
     b_now = np.broadcast_to(b_des, (n_batch, 4)).copy()
 
-    def operators(cc: np.ndarray, bb: np.ndarray) -> tuple[np.ndarray, ...]:
-        minv = np.linalg.inv(car.mass_matrix(bb))
-        return -minv @ kmat, -minv @ car.damping_matrix(cc), minv @ emat
+    s_t = s_map.T
 
-    ak, ac, ae = operators(c_now, b_now)
+    def operator(bb: np.ndarray) -> np.ndarray:
+        """M⁻¹ [−K | E K_t | −Sᵀ], (n_batch, 7, 15): acts on (q, z_g, c ⊙ S q̇)."""
+        minv = np.linalg.inv(car.mass_matrix(bb))
+        return np.concatenate([-minv @ kmat, minv @ emat, -minv @ s_t], axis=2)
+
+    op = operator(b_now)
 
     def rhs(t: float, xs: np.ndarray) -> np.ndarray:
         q, qd = xs[:, :7], xs[:, 7:]
-        qdd = (np.einsum("bij,bj->bi", ak, q) + np.einsum("bij,bj->bi", ac, qd)
-               + np.einsum("bij,bj->bi", ae, np.broadcast_to(zg(t), (n_batch, 4))))
-        return np.concatenate([qd, qdd], axis=1)
+        z = np.broadcast_to(zg(t), (n_batch, 4))
+        stacked = np.concatenate([q, z, c_now * (qd @ s_t)], axis=1)
+        return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
 
-    out_x = np.empty((n_batch, n, 14))
-    out_a = np.empty((n_batch, n, 7))
-    out_c = np.empty((n_batch, n, 4))
-    out_b = np.empty((n_batch, n, 4))
+    # time-major buffers: each sample is one contiguous write
+    out_x = np.empty((n, n_batch, 14))
+    out_a = np.empty((n, n_batch, 7))
+    out_c = np.empty((n, n_batch, 4))
+    out_b = np.empty((n, n_batch, 4))
     body_acc_prev = np.zeros((n_batch, 4))
     wheel_acc_prev = np.zeros((n_batch, 4))
     for j in range(n):
@@ -519,21 +524,24 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
             cc, bb = controller(t, state)
             cc = np.broadcast_to(np.asarray(cc, dtype=float), (n_batch, 4))
             bb = np.broadcast_to(np.asarray(bb, dtype=float), (n_batch, 4))
-            if np.any(cc < 0) or np.any(bb < 0) or not np.all(np.isfinite(cc + bb)):
+            if not (np.min(cc) >= 0 and np.min(bb) >= 0 and np.isfinite(np.sum(cc + bb))):
                 raise InputError("controller", f"c={cc.min():g}, b={bb.min():g} at t={t:g}",
                                  "must return finite, non-negative damping and inertance")
-            if not (np.array_equal(cc, c_now) and np.array_equal(bb, b_now)):
-                c_now, b_now = cc.copy(), bb.copy()
-                ak, ac, ae = operators(c_now, b_now)
+            c_now = cc
+            if not np.array_equal(bb, b_now):
+                b_now = bb.copy()
+                op = operator(b_now)
         k1 = rhs(t, x)
-        out_x[:, j], out_a[:, j], out_c[:, j], out_b[:, j] = x, k1[:, 7:], c_now, b_now
+        out_x[j], out_a[j], out_c[j], out_b[j] = x, k1[:, 7:], c_now, b_now
         body_acc_prev, wheel_acc_prev = k1[:, 7:10] @ geo.T, k1[:, 10:]
         if j < n - 1:
             x = dp5_step(rhs, t, x, dt, k1)
     t_grid = np.arange(n) * dt
     road_hist = np.stack([np.broadcast_to(zg(t), (n_batch, 4)) for t in t_grid], axis=1)
+    out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
     return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
-                         road=road_hist, c=out_c, b=out_b, car=car)
+                         road=road_hist, c=out_c.transpose(1, 0, 2),
+                         b=out_b.transpose(1, 0, 2), car=car)
 
 
 # --- design files ---------------------------------------------------------------

@@ -1,0 +1,81 @@
+"""Benchmark: batched fixed-step DP5 of the 7-DOF full car against a per-design solve_ivp loop.
+
+Case: 5 s of a front-left 0.1 m road step at 1 ms, a two-state skyhook damper
+(900/1500 N·s/m) on every corner, and a batch of designs that differ in the
+parallel inertance. The baseline integrates the same model one design at a
+time with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6, the controller
+evaluated inside the right-hand side), measured in the same run. Also the
+exact stationary covariance (Lyapunov) per design.
+
+Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from dihw.vehicle.full_car import load_full_car, simulate_full_car, state_space
+
+CAR = load_full_car(Path(__file__).resolve().parents[1] / "tests" / "data" / "full_car_study.toml")
+DURATION, DT = 5.0, 1e-3
+
+
+def skyhook(t, s):
+    return np.where(s.body_vel * (s.body_vel - s.wheel_vel) > 0, 1500.0, 900.0), B
+
+
+def baseline_one(b_corner: np.ndarray) -> np.ndarray:
+    car = CAR.replace(b=b_corner)
+    minv = np.linalg.inv(car.mass_matrix())
+    kmat, emat, geo = car.stiffness_matrix(), car.road_matrix(), car.geometry
+    zg = np.array([0.1, 0.0, 0.0, 0.0])
+
+    def rhs(t, x):
+        q, qd = x[:7], x[7:]
+        zsd = geo @ qd[:3]
+        c = np.where(zsd * (zsd - qd[3:]) > 0, 1500.0, 900.0)
+        qdd = minv @ (-kmat @ q - car.damping_matrix(c) @ qd + emat @ zg)
+        return np.concatenate([qd, qdd])
+
+    t_eval = np.arange(round(DURATION / DT) + 1) * DT
+    sol = solve_ivp(rhs, (0, DURATION), np.zeros(14), t_eval=t_eval, rtol=1e-6, atol=1e-9)
+    return sol.y
+
+
+if __name__ == "__main__":
+    n_batch = int(sys.argv[1]) if len(sys.argv) > 1 else 256
+    B = np.linspace(0.0, 20.0, n_batch)[:, None] * np.ones(4)
+    road = np.zeros((round(DURATION / DT) + 1, 4))
+    road[:, 0] = 0.1
+
+    t0 = time.perf_counter()
+    res = simulate_full_car(CAR, road, DURATION, DT, controller=skyhook, b=B)
+    t_batch = time.perf_counter() - t0
+
+    n_base = 4
+    t0 = time.perf_counter()
+    for i in range(n_base):
+        y = baseline_one(B[i * (n_batch // n_base)])
+    t_base = (time.perf_counter() - t0) / n_base
+    dev = np.max(np.abs(y[0] - res.q[(n_base - 1) * (n_batch // n_base), :, 0]))
+
+    t0 = time.perf_counter()
+    n_lyap = 200
+    for i in range(n_lyap):
+        state_space(CAR.replace(b=B[i % n_batch])).stationary_covariance(2e-4, 0.5)
+    t_lyap = (time.perf_counter() - t0) / n_lyap
+
+    rate_batch = n_batch / t_batch
+    print(f"batched DP5 (1 ms, {n_batch} designs, switching skyhook): {rate_batch:9.1f} sims/s "
+          f"({t_batch:.2f} s)")
+    print(f"per-design solve_ivp RK45 loop (baseline):          {1 / t_base:9.1f} sims/s")
+    print(f"ratio batched / baseline: {rate_batch * t_base:.1f}x "
+          f"(max heave difference {dev:.2e} m)")
+    print(f"exact stationary covariance (Lyapunov, 18 states): {1 / t_lyap:9.1f} designs/s")
