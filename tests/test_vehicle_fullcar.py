@@ -150,6 +150,34 @@ def test_decoupled_limit_reduces_to_quarter_cars(b_front):
     assert np.max(np.abs(res.q[0, :, 1])) < 1e-15
 
 
+def wheel_on_fixed_body_step(m_u, k, c, b, k_t, height, t):
+    """Exact step response of a wheel whose body is held still (the warp pattern)."""
+    a = np.array([[0.0, 1.0], [-(k + k_t) / (m_u + b), -c / (m_u + b)]])
+    x_ss = np.array([k_t * height / (k + k_t), 0.0])
+    return np.array([x_ss + expm(a * ti) @ (-x_ss) for ti in t])[:, 0]
+
+
+def test_single_corner_step_on_a_fully_decoupled_car_is_three_quarter_cars_and_a_warp():
+    """Identical corners, I_x = m_s t², I_y = m_s l²: the FL step splits into heave, roll and
+    pitch patterns, each a quarter car with sprung mass m_s/4, and a warp pattern the rigid body
+    cannot follow (body still). So z_s,FL = ¾ z_s^QC, z_s,FR = z_s,RL = ¼ z_s^QC,
+    z_s,RR = −¼ z_s^QC, and the wheels add ±¼ of the held-body wheel response."""
+    lever, t_half = 1.38, 0.74
+    car = FullCar(m_s=1380.0, I_x=1380.0 * t_half**2, I_y=1380.0 * lever**2, I_z=1500.0,
+                  m_u=45.0, k=20000.0, c=1500.0, b=4.0, k_t=192000.0, half_track=t_half,
+                  l_f=lever, l_r=lever)
+    res = simulate_full_car(car, step_road(0.1, [0], 1501), duration=1.5)
+    t = res.t[::10]
+    qc = quarter_car_step(1380.0 / 4, 45.0, 20000.0, 1500.0, 4.0, 192000.0, 0.1, t)
+    held = wheel_on_fixed_body_step(45.0, 20000.0, 1500.0, 4.0, 192000.0, 0.1, t)
+    body = res.body_corner[0, ::10]
+    wheel = res.q[0, ::10, 3:]
+    np.testing.assert_allclose(body, qc[:, :1] * [0.75, 0.25, 0.25, -0.25], rtol=0, atol=1e-9)
+    expected_wheel = (qc[:, 1:2] * [0.75, 0.25, 0.25, -0.25]
+                      + held[:, None] * [0.25, -0.25, -0.25, 0.25])
+    np.testing.assert_allclose(wheel, expected_wheel, rtol=0, atol=1e-9)
+
+
 # --- energy ----------------------------------------------------------------------------
 def test_undamped_model_conserves_energy_to_fifth_order():
     rng = np.random.default_rng(5)

@@ -123,6 +123,21 @@ def test_straight_braking_pitches_by_the_longitudinal_moment_balance():
     assert np.max(np.abs(res.yaw_rate)) < 1e-15  # no steer, no yaw (round-off only)
 
 
+def test_handling_model_reduces_to_the_ride_model_when_driving_straight():
+    """No steer and h = 0: the ride coordinates of the 10-DOF model are the 7-DOF ones."""
+    from dihw.vehicle.full_car import simulate_full_car
+
+    car = STUDY.replace(h_cg=0.0, b=[3.0, 3.0, 5.0, 5.0])
+    road = np.zeros((1001, 4))
+    road[:, 0] = 0.03  # a 3 cm step under the front-left wheel (no lift-off)
+    ride = simulate_full_car(car, road, duration=1.0)
+    res = simulate_handling(car, lambda t: 0.0, SPEED, duration=1.0, road=road)
+    np.testing.assert_allclose(res.q[0], ride.q[0], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(res.fz[0] - car.static_equilibrium()["tyre_load"],
+                               ride.tyre_load[0], rtol=0, atol=1e-8)
+    assert np.max(np.abs(res.w[0, :, 1:3])) == 0.0  # and the car runs straight
+
+
 def test_bad_handling_inputs():
     with pytest.raises(InputError, match="h_cg"):
         simulate_handling(STUDY.replace(h_cg=None), lambda t: 0.0, SPEED, duration=0.01)
