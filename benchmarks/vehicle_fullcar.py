@@ -4,8 +4,10 @@ Case: 5 s of a front-left 0.1 m road step at 1 ms, a two-state skyhook damper
 (900/1500 N·s/m) on every corner, and a batch of designs that differ in the
 parallel inertance. The baseline integrates the same model one design at a
 time with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6, the controller
-evaluated inside the right-hand side), measured in the same run. Also the
-exact stationary covariance (Lyapunov) per design.
+evaluated inside the right-hand side), measured in the same run. Then the
+passive car on the same road: the DP5 step as one linear map against the
+generic stage-by-stage DP5 (same answer to round-off). Also the exact
+stationary covariance (Lyapunov) per design.
 
 Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root.
 """
@@ -50,14 +52,22 @@ def baseline_one(b_corner: np.ndarray) -> np.ndarray:
 
 
 if __name__ == "__main__":
-    n_batch = int(sys.argv[1]) if len(sys.argv) > 1 else 256
+    n_batch = int(sys.argv[1]) if len(sys.argv) > 1 else 128
     B = np.linspace(0.0, 20.0, n_batch)[:, None] * np.ones(4)
     road = np.zeros((round(DURATION / DT) + 1, 4))
     road[:, 0] = 0.1
 
-    t0 = time.perf_counter()
-    res = simulate_full_car(CAR, road, DURATION, DT, controller=skyhook, b=B)
-    t_batch = time.perf_counter() - t0
+    def best_of_two(run):
+        """Fastest of two runs (the first also pays for touching fresh memory)."""
+        times = []
+        for _ in range(2):
+            t0 = time.perf_counter()
+            out = run()
+            times.append(time.perf_counter() - t0)
+        return out, min(times)
+
+    res, t_batch = best_of_two(
+        lambda: simulate_full_car(CAR, road, DURATION, DT, controller=skyhook, b=B))
 
     n_base = 4
     t0 = time.perf_counter()
@@ -65,6 +75,11 @@ if __name__ == "__main__":
         y = baseline_one(B[i * (n_batch // n_base)])
     t_base = (time.perf_counter() - t0) / n_base
     dev = np.max(np.abs(y[0] - res.q[(n_base - 1) * (n_batch // n_base), :, 0]))
+
+    fast, t_fast = best_of_two(lambda: simulate_full_car(CAR, road, DURATION, DT, b=B))
+    generic, t_generic = best_of_two(lambda: simulate_full_car(
+        CAR, road, DURATION, DT, b=B, controller=lambda t, s: (CAR.c, B)))
+    dev_lin = np.max(np.abs(fast.q - generic.q))
 
     t0 = time.perf_counter()
     n_lyap = 200
@@ -78,4 +93,9 @@ if __name__ == "__main__":
     print(f"per-design solve_ivp RK45 loop (baseline):          {1 / t_base:9.1f} sims/s")
     print(f"ratio batched / baseline: {rate_batch * t_base:.1f}x "
           f"(max heave difference {dev:.2e} m)")
+    print(f"passive, DP5 as one linear map ({n_batch} designs):  {n_batch / t_fast:9.1f} sims/s")
+    print(f"passive, generic stage-by-stage DP5:              {n_batch / t_generic:9.1f} sims/s")
+    print(f"ratio linear map / generic: {t_generic / t_fast:.1f}x "
+          f"(max difference {dev_lin:.1e} m); linear map / solve_ivp loop: "
+          f"{n_batch / t_fast * t_base:.0f}x")
     print(f"exact stationary covariance (Lyapunov, 18 states): {1 / t_lyap:9.1f} designs/s")

@@ -269,7 +269,7 @@ def test_constant_controller_reproduces_passive_and_batches_match_single_runs():
     passive = simulate_full_car(STUDY, road, duration=1.0)
     hooked = simulate_full_car(STUDY, road, duration=1.0,
                                controller=lambda t, s: (STUDY.c, STUDY.b))
-    np.testing.assert_array_equal(hooked.q, passive.q)
+    np.testing.assert_allclose(hooked.q, passive.q, rtol=0, atol=1e-15)  # generic vs linear map
     cs = np.array([[900.0] * 4, [1500.0] * 4, [3000.0, 3000.0, 900.0, 900.0]])
     batch = simulate_full_car(STUDY, road, duration=1.0, c=cs, b=[2.0, 2.0, 4.0, 4.0])
     for i, c in enumerate(cs):

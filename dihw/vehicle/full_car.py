@@ -505,6 +505,9 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
 
     # time-major buffers: each sample is one contiguous write
+    if controller is None and not callable(road):
+        return _run_linear_map(car, op, c_now, b_now, x, zg, n, dt)
+
     out_x = np.empty((n, n_batch, 14))
     out_a = np.empty((n, n_batch, 7))
     out_c = np.empty((n, n_batch, 4))
@@ -542,6 +545,52 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
                          road=road_hist, c=out_c.transpose(1, 0, 2),
                          b=out_b.transpose(1, 0, 2), car=car)
+
+
+def _apply_over_time(mat: np.ndarray, series: np.ndarray) -> np.ndarray:
+    """out[k, b] = mat[b] @ series[k, b] for (n_batch, i, j) and (n, n_batch, j), via BLAS."""
+    return np.matmul(mat, series.transpose(1, 2, 0)).transpose(2, 0, 1)
+
+
+def _run_linear_map(car: FullCar, op: np.ndarray, c: np.ndarray, b: np.ndarray, x: np.ndarray,
+                    zg: Callable[[float], np.ndarray], n: int, dt: float) -> FullCarResult:
+    """Passive model on a sampled road: the DP5 step as one linear map, then a recurrence.
+
+    With constant c, b and the road linear between samples, a Dormand–Prince
+    step is exactly linear in (x_k, z_g,k, z_g,k+1): x_k+1 = Φ x_k + Γ₀ u_k + Γ₁ u_k+1.
+    Building Φ, Γ₀, Γ₁ once from the same tableau gives the generic path's
+    answer (to round-off) at one small matrix product per step.
+    """
+    n_batch = x.shape[0]
+    s_map = car.deflection_map
+    a = np.zeros((n_batch, 14, 14))
+    a[:, :7, 7:] = np.eye(7)
+    a[:, 7:, :7] = op[:, :, :7]
+    a[:, 7:, 7:] = op[:, :, 11:] @ (c[:, :, None] * s_map)
+    bu = np.zeros((n_batch, 14, 4))
+    bu[:, 7:] = op[:, :, 7:11]
+    ident = np.concatenate([np.eye(14), np.zeros((14, 8))], axis=1)
+    ks: list[np.ndarray] = []
+    for ci, row in zip(_DP_C, _DP_A, strict=True):
+        xi = ident + dt * sum(aij * kj for aij, kj in zip(row, ks, strict=False))
+        ui = np.concatenate([np.zeros((4, 14)), (1 - ci) * np.eye(4), ci * np.eye(4)], axis=1)
+        ks.append(a @ xi + bu @ ui)
+    step = ident + dt * sum(bi * k for bi, k in zip(_DP_B, ks, strict=True))
+    phi, gam0, gam1 = step[:, :, :14], step[:, :, 14:18], step[:, :, 18:]
+    t_grid = np.arange(n) * dt
+    road = np.stack([zg(t) for t in t_grid])  # (n, 1 or n_batch, 4)
+    forcing = _apply_over_time(gam0, road[:-1]) + _apply_over_time(gam1, road[1:])
+    out_x = np.empty((n, n_batch, 14))
+    out_x[0] = x
+    for j in range(n - 1):
+        x = np.einsum("bij,bj->bi", phi, x) + forcing[j]
+        out_x[j + 1] = x
+    out_a = _apply_over_time(a[:, 7:], out_x) + _apply_over_time(bu[:, 7:], road)
+    out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
+    return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
+                         road=np.broadcast_to(road.transpose(1, 0, 2), (n_batch, n, 4)),
+                         c=np.broadcast_to(c[:, None, :], (n_batch, n, 4)),
+                         b=np.broadcast_to(b[:, None, :], (n_batch, n, 4)), car=car)
 
 
 # --- design files ---------------------------------------------------------------
