@@ -15,6 +15,7 @@ from dihw.vehicle.handling import (
     simulate_handling,
     sine_steer,
     step_steer,
+    step_steer_metrics,
 )
 
 STUDY = load_full_car(Path(__file__).parent / "data" / "full_car_study.toml")
@@ -24,10 +25,10 @@ SMALL, DOUBLE, LARGE = np.radians([0.2, 0.4, 1.0])
 
 @pytest.fixture(scope="module")
 def cornering():
-    """One batched run: ramped step steers of 0.2°, 0.4° and 1° at 20 m/s, h = 0.5 m."""
+    """One batched run (DP5, 2 ms): ramped step steers of 0.2°, 0.4°, 1° at 20 m/s, h = 0.5 m."""
     steps = [step_steer(a, t_start=0.2, ramp_time=0.1) for a in (SMALL, DOUBLE, LARGE)]
     return simulate_handling(STUDY, lambda t: np.array([s(t) for s in steps]), SPEED,
-                             duration=4.0)
+                             duration=4.0, dt=2e-3)
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +39,7 @@ def no_roll_coupling():
     sine = sine_steer(np.radians(0.3), 1.0, t_start=0.2)
     big = sine_steer(np.radians(3.0), 1.0, t_start=0.2)
     res = simulate_handling(car, lambda t: np.array([step(t), sine(t), -sine(t), big(t)]), SPEED,
-                            duration=3.0)
+                            duration=3.0, dt=2e-3)
     return car, res
 
 
@@ -88,6 +89,27 @@ def test_step_steer_yaw_rate_follows_the_linear_bicycle_without_roll_coupling(no
     ref = bicycle_yaw_rate(STUDY, with_roll.steer[0], with_roll.t)
     dev = np.max(np.abs(with_roll.yaw_rate[0] - ref)) / np.max(np.abs(ref))
     assert 1e-3 < dev < 0.03
+
+
+def test_step_steer_metrics_exact_on_first_order_and_match_the_bicycle(no_roll_coupling):
+    t = np.arange(0, 5, 1e-3)
+    tau = 0.2
+    steer = np.where(t >= 1.0, 0.01, 0.0)
+    r = np.where(t >= 1.0, 0.05 * (1 - np.exp(-(t - 1.0) / tau)), 0.0)
+    m = step_steer_metrics(t, steer, r)
+    # crossing of a true step is interpolated to the middle of the jump sample
+    assert m["response_time_s"] == pytest.approx(tau * np.log(10) + 5e-4, abs=2e-5)
+    assert m["overshoot_pct"] == pytest.approx(0.0, abs=1e-6)
+    car, res = no_roll_coupling
+    ref = bicycle_yaw_rate(car, res.steer[0], res.t)
+    got = step_steer_metrics(res.t, res.steer[0], res.yaw_rate[0])
+    want = step_steer_metrics(res.t, res.steer[0], ref)
+    # measured: response time 0.14195 vs 0.14188 s, peak time 0.3492 vs 0.3488 s, overshoot
+    # 0.7878 vs 0.7884 % (the same at 1 ms and 2 ms steps)
+    assert got["response_time_s"] == pytest.approx(want["response_time_s"], abs=5e-4)
+    assert got["peak_response_time_s"] == pytest.approx(want["peak_response_time_s"], abs=1e-3)
+    assert got["overshoot_pct"] == pytest.approx(want["overshoot_pct"], abs=0.01)
+    assert 0.05 < want["response_time_s"] < 0.5 and want["overshoot_pct"] > 0.1
 
 
 def test_sine_steer_linear_limit_mirror_symmetry_and_saturation(no_roll_coupling):

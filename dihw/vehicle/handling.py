@@ -45,6 +45,7 @@ __all__ = [
     "simulate_handling",
     "sine_steer",
     "step_steer",
+    "step_steer_metrics",
 ]
 
 _X = np.array([1.0, 1.0, -1.0, -1.0])  # sign of x_i
@@ -332,6 +333,56 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
             xs = dp5_step(rhs, t, xs, dt, k1)
     return HandlingResult(t=np.arange(n) * dt, position=out[..., :3], q=out[..., 3:10],
                           w=out[..., 10:], wd=out_wd, steer=out_steer, **tyre_hist)
+
+
+def step_steer_metrics(t: Any, steer: Any, yaw_rate: Any) -> dict[str, float]:
+    """ISO 7401-style step-steer metrics of a yaw-rate history.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, s.
+    steer : array_like
+        Road-wheel angle, rad (a ramped step).
+    yaw_rate : array_like
+        Yaw rate, rad/s; its last value is taken as the steady state.
+
+    Returns
+    -------
+    dict
+        ``steady_yaw_rate_rad_s``; ``response_time_s`` from 50 % of the steer
+        to 90 % of the steady yaw rate; ``peak_response_time_s`` from 50 % of
+        the steer to the yaw-rate peak; ``overshoot_pct`` of the peak over the
+        steady state (crossings interpolated linearly, the peak by a parabola
+        through the three samples around it).
+    """
+    t, steer, r = (np.asarray(a, dtype=float) for a in (t, steer, yaw_rate))
+    r_ss, d_ss = r[-1], steer[-1]
+    if d_ss == 0 or r_ss == 0:
+        raise InputError("steer", float(d_ss), "needs a non-zero final steer and yaw rate")
+    sign = math.copysign(1.0, r_ss)
+
+    def crossing(x: np.ndarray, level: float) -> float:
+        j = int(np.argmax(x >= level))
+        if j == 0 or x[j] < level:
+            raise InputError("yaw_rate", float(level), "the history never reaches this level")
+        return float(t[j - 1] + (level - x[j - 1]) / (x[j] - x[j - 1]) * (t[j] - t[j - 1]))
+
+    t50 = crossing(steer * math.copysign(1.0, d_ss), 0.5 * abs(d_ss))
+    rs = r * sign
+    j = int(np.argmax(rs))
+    t_peak, r_peak = float(t[j]), float(rs[j])
+    if 0 < j < len(rs) - 1:  # vertex of the parabola through the three samples at the peak
+        y0, y1, y2 = rs[j - 1], rs[j], rs[j + 1]
+        curv = y0 - 2 * y1 + y2
+        if curv < 0:
+            shift = 0.5 * (y0 - y2) / curv
+            t_peak += shift * (t[j + 1] - t[j])
+            r_peak = float(y1 - 0.25 * (y0 - y2) * shift)
+    return {"steady_yaw_rate_rad_s": float(r_ss),
+            "response_time_s": crossing(rs, 0.9 * abs(r_ss)) - t50,
+            "peak_response_time_s": float(t_peak - t50),
+            "overshoot_pct": float(100.0 * (r_peak / abs(r_ss) - 1.0))}
 
 
 @dataclass(frozen=True)
