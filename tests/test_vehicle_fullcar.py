@@ -371,7 +371,20 @@ def test_cli_handling_and_errors(tmp_path):
     assert report["final_speed_m_s"] == pytest.approx(20.0)
     assert report["understeer_gradient_rad_per_m_s2"] > 0
     assert 0 < report["final_yaw_rate_rad_s"] < 1.05 * report["linear_steady_yaw_rate_rad_s"]
+    assert 0.05 < report["response_time_s"] < 0.5
     with pytest.raises(InputError, match="speed"):
         _run(["handling", car_file, "--speed", "0", "--duration", "0.01"])
     with pytest.raises(InputError, match="file"):
         _run(["fullcar", str(tmp_path / "missing.toml")])
+
+
+def test_public_api_is_documented():
+    import inspect
+
+    from dihw.vehicle import full_car, handling, tyre
+
+    for module in (full_car, handling, tyre):
+        for name in module.__all__:
+            obj = getattr(module, name)
+            if callable(obj):
+                assert inspect.getdoc(obj), f"{module.__name__}.{name} has no docstring"

@@ -14,7 +14,13 @@ import numpy as np
 
 from dihw.errors import InputError
 from dihw.vehicle.full_car import CORNERS, load_full_car, simulate_full_car
-from dihw.vehicle.handling import linear_bicycle, simulate_handling, sine_steer, step_steer
+from dihw.vehicle.handling import (
+    linear_bicycle,
+    simulate_handling,
+    sine_steer,
+    step_steer,
+    step_steer_metrics,
+)
 
 __all__ = ["commands", "fullcar", "handling"]
 
@@ -155,6 +161,9 @@ def handling(car_file: str, manoeuvre: str, steer_deg: float, speed: float, freq
         "understeer_gradient_rad_per_m_s2": bicycle.understeer_gradient,
         "linear_steady_yaw_rate_rad_s": float(bicycle.steady_yaw_rate(amplitude)),
     }
+    if manoeuvre == "step":
+        metrics = step_steer_metrics(res.t, res.steer[0], res.yaw_rate[0])
+        report.update({k: v for k, v in metrics.items() if k != "steady_yaw_rate_rad_s"})
     if out:
         cols = ["yaw_rate_rad_s", "roll_rad", "steer_rad"]
         report["files"] = _write(out, "handling", res.to_frame(), cols, "rad, rad/s")
