@@ -294,8 +294,7 @@ class CornerState:
 Controller = Callable[[float, CornerState], tuple[Any, Any]]
 
 
-def road_function(road: Any, n_samples: int, dt: float,
-                  batch: int | None = None) -> Callable[[float], np.ndarray]:
+def road_function(road: Any, n_samples: int, dt: float) -> Callable[[float], np.ndarray]:
     """Turn a road input into z_g(t) -> (n_batch, 4) heights, m.
 
     Parameters
@@ -308,8 +307,11 @@ def road_function(road: Any, n_samples: int, dt: float,
         Number of output samples (steps + 1).
     dt : float
         Step, s.
-    batch : int, optional
-        Batch size the callable's output is broadcast to.
+
+    Returns
+    -------
+    callable
+        ``z_g(t)``, heights (1 or n_batch, 4), m.
     """
     if road is None:
         return lambda t: np.zeros((1, 4))
@@ -472,13 +474,12 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     c_des = car.c if c is None else _check("c", c, positive=False)
     b_des = car.b if b is None else _check("b", b, positive=False)
     for name, arr in (("c", c_des), ("b", b_des)):
-        if arr.shape[-1] != 4 or arr.ndim > 2:
-            raise InputError(name, arr.shape, "expected shape (4,) or (n_batch, 4)")
-    road_arr = None if road is None or callable(road) else np.asarray(road, dtype=float)
-    n_batch = _batch_size(c_des, b_des, x0,
-                          road_arr if road_arr is not None and road_arr.ndim == 3 else None)
+        if arr.ndim == 0 or arr.shape[-1] != 4 or arr.ndim > 2:
+            raise InputError(name, arr.tolist(), "expected shape (4,) or (n_batch, 4)")
     n = n_steps + 1
     zg = road_function(road, n, dt)
+    z0 = zg(0.0)
+    n_batch = _batch_size(c_des, b_des, x0, z0 if z0.shape[0] > 1 else None)
     x = np.zeros((n_batch, 14)) if x0 is None else np.broadcast_to(
         _check("x0", x0, positive=None), (n_batch, 14)).copy()
 
@@ -504,10 +505,10 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         stacked = np.concatenate([q, z, c_now * (qd @ s_t)], axis=1)
         return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
 
-    # time-major buffers: each sample is one contiguous write
     if controller is None and not callable(road):
         return _run_linear_map(car, op, c_now, b_now, x, zg, n, dt)
 
+    # time-major buffers: each sample is one contiguous write
     out_x = np.empty((n, n_batch, 14))
     out_a = np.empty((n, n_batch, 7))
     out_c = np.empty((n, n_batch, 4))
