@@ -386,5 +386,5 @@ def test_public_api_is_documented():
     for module in (full_car, handling, tyre):
         for name in module.__all__:
             obj = getattr(module, name)
-            if callable(obj):
+            if inspect.isfunction(obj) or inspect.isclass(obj):
                 assert inspect.getdoc(obj), f"{module.__name__}.{name} has no docstring"

@@ -160,6 +160,29 @@ def test_handling_model_reduces_to_the_ride_model_when_driving_straight():
     assert np.max(np.abs(res.w[0, :, 1:3])) == 0.0  # and the car runs straight
 
 
+def test_corner_controller_hook_in_the_handling_model():
+    steer = step_steer(LARGE, 0.1, 0.1)
+    passive = simulate_handling(STUDY, steer, SPEED, duration=1.5, dt=2e-3)
+    c_set = np.array([STUDY.c, [4000.0] * 4])
+    seen = []
+
+    def firm(t, s):
+        seen.append(s.rel_disp.shape)
+        return c_set, STUDY.b
+
+    res = simulate_handling(STUDY, lambda t: np.full(2, steer(t)), SPEED, duration=1.5, dt=2e-3,
+                            controller=firm)
+    assert seen[0] == (2, 4)
+    np.testing.assert_allclose(res.q[0], passive.q[0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(res.w[0], passive.w[0], rtol=0, atol=1e-13)
+    roll_rate = res.w[:, :, 4]
+    assert np.max(np.abs(roll_rate[1])) < 0.8 * np.max(np.abs(roll_rate[0]))  # firmer damping
+    # an inerter switched in by the hook enters the mass matrix (b changes the motion)
+    res_b = simulate_handling(STUDY, steer, SPEED, duration=0.5, dt=2e-3,
+                              controller=lambda t, s: (STUDY.c, np.full(4, 20.0)))
+    assert np.max(np.abs(res_b.q[0, :, 3:] - passive.q[0, :251, 3:])) > 1e-5
+
+
 def test_bad_handling_inputs():
     with pytest.raises(InputError, match="h_cg"):
         simulate_handling(STUDY.replace(h_cg=None), lambda t: 0.0, SPEED, duration=0.01)

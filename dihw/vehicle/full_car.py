@@ -37,6 +37,7 @@ from dihw.errors import InputError
 
 __all__ = [
     "CORNERS",
+    "Controller",
     "CornerState",
     "FullCar",
     "FullCarResult",
@@ -291,6 +292,7 @@ class CornerState:
     road: np.ndarray
 
 
+#: ``controller(t, CornerState) -> (c, b)``: per-corner damping (N·s/m) and inertance (kg).
 Controller = Callable[[float, CornerState], tuple[Any, Any]]
 
 

@@ -20,22 +20,31 @@ imposed slip ratio (zero unless given). Load transfer therefore comes out of
 the ride model: a lateral acceleration rolls the body, the springs and
 dampers pass the roll moment to the wheels and the tyres' loads change.
 
-With ``hold_speed=True`` the longitudinal equation is replaced by u̇ = 0, as
-if a driver held the speed with a drive force acting at the ground.
-Tyre relaxation lengths, steering compliance and aerodynamics are not modelled.
+Each corner's damping and inertance may be set per step by the same
+controller hook as the ride model. With ``hold_speed=True`` the longitudinal
+equation is replaced by u̇ = 0, as if a driver held the speed with a drive
+force acting at the ground. Tyre relaxation lengths, steering compliance and
+aerodynamics are not modelled.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from dihw.errors import InputError
-from dihw.vehicle.full_car import GRAVITY, FullCar, dp5_step, road_function
+from dihw.errors import InputError, SolverError
+from dihw.vehicle.full_car import (
+    GRAVITY,
+    Controller,
+    CornerState,
+    FullCar,
+    dp5_step,
+    road_function,
+)
 from dihw.vehicle.tyre import MagicFormulaTyre
 
 __all__ = [
@@ -122,7 +131,26 @@ class _Plant:
     minv: np.ndarray
 
 
-def _plant(car: FullCar, tyre: MagicFormulaTyre, hold_speed: bool) -> _Plant:
+def _mass_matrix_inverse(car: FullCar, b: np.ndarray, hold_speed: bool) -> np.ndarray:
+    """Inverse of the 10-DOF mass matrix for per-corner inertances b (n_batch, 4)."""
+    h = car.h_cg
+    x = _X * np.array([car.l_f, car.l_f, car.l_r, car.l_r])
+    mm = np.zeros((b.shape[0], 10, 10))
+    mm[:, 0, 0] = mm[:, 1, 1] = car.m_s + float(np.sum(car.m_u))
+    mm[:, 2, 2] = car.I_z
+    mm[:, 1, 2] = mm[:, 2, 1] = float(np.sum(car.m_u * x))
+    mm[:, 3:, 3:] = car.mass_matrix(b)
+    mm[:, 4, 4] += car.m_s * h**2
+    mm[:, 5, 5] += car.m_s * h**2
+    mm[:, 1, 4] = mm[:, 4, 1] = -car.m_s * h
+    mm[:, 0, 5] = mm[:, 5, 0] = car.m_s * h
+    if hold_speed:  # the x equation becomes u̇ = 0
+        mm[:, 0, :] = 0.0
+        mm[:, 0, 0] = 1.0
+    return np.linalg.inv(mm)
+
+
+def _plant(car: FullCar, tyre: MagicFormulaTyre, hold_speed: bool, b: np.ndarray) -> _Plant:
     if car.h_cg is None:
         raise InputError("full_car.h_cg", None,
                          "the handling model needs the centre-of-mass height")
@@ -131,25 +159,13 @@ def _plant(car: FullCar, tyre: MagicFormulaTyre, hold_speed: bool) -> _Plant:
     y = _Y * car.half_track
     m = car.m_s + float(np.sum(car.m_u))
     s_x = float(np.sum(car.m_u * x))
-    mm = np.zeros((10, 10))
-    mm[0, 0] = mm[1, 1] = m
-    mm[2, 2] = car.I_z
-    mm[1, 2] = mm[2, 1] = s_x
-    mm[3:, 3:] = car.mass_matrix()
-    mm[4, 4] += car.m_s * h**2
-    mm[5, 5] += car.m_s * h**2
-    mm[1, 4] = mm[4, 1] = -car.m_s * h
-    mm[0, 5] = mm[5, 0] = car.m_s * h
-    if hold_speed:
-        mm[0, :] = 0.0
-        mm[0, 0] = 1.0
     fz0 = car.static_equilibrium()["tyre_load"]
     return _Plant(car=car, tyre=tyre, h=h, m=m, s_x=s_x, x=x, y=y, fz0=fz0,
-                  minv=np.linalg.inv(mm))
+                  minv=_mass_matrix_inverse(car, b, hold_speed))
 
 
-def _forces(p: _Plant, xs: np.ndarray, steer: np.ndarray, kappa: np.ndarray,
-            zg: np.ndarray, hold_speed: bool) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def _forces(p: _Plant, xs: np.ndarray, steer: np.ndarray, kappa: np.ndarray, zg: np.ndarray,
+            hold_speed: bool, c: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Generalised accelerations ẇ (n_batch, 10) and the tyre quantities."""
     car = p.car
     q, w = xs[:, 3:10], xs[:, 10:]
@@ -157,7 +173,7 @@ def _forces(p: _Plant, xs: np.ndarray, steer: np.ndarray, kappa: np.ndarray,
     qd = w[:, 3:]
     s = car.deflection_map
     defl, defl_rate = q @ s.T, qd @ s.T
-    f_susp = car.k * defl + car.c * defl_rate
+    f_susp = car.k * defl + c * defl_rate
     fz = np.maximum(p.fz0 + car.k_t * (zg - q[:, 3:]), 0.0)
     delta = np.zeros_like(fz)
     delta[:, :2] = steer[:, None]
@@ -179,7 +195,7 @@ def _forces(p: _Plant, xs: np.ndarray, steer: np.ndarray, kappa: np.ndarray,
     rhs[:, 5:6] += ms * GRAVITY * h * theta + ms * h * r * (v - h * phid)
     if hold_speed:
         rhs[:, 0] = 0.0
-    return rhs @ p.minv.T, {"fz": fz, "fy": fy, "fx": fx, "alpha": alpha}
+    return np.einsum("bij,bj->bi", p.minv, rhs), {"fz": fz, "fy": fy, "fx": fx, "alpha": alpha}
 
 
 @dataclass(frozen=True)
@@ -255,11 +271,29 @@ class HandlingResult:
         return pd.DataFrame(cols)
 
 
+def _corner_setting(controller: Controller, t: float, xs: np.ndarray, geo: np.ndarray,
+                    body_acc: np.ndarray, wheel_acc: np.ndarray,
+                    road: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    q, qd = xs[:, 3:10], xs[:, 13:20]
+    zs, zsd = q[:, :3] @ geo.T, qd[:, :3] @ geo.T
+    state = CornerState(rel_disp=q[:, 3:] - zs, rel_vel=qd[:, 3:] - zsd,
+                        rel_acc=wheel_acc - body_acc, body_vel=zsd, wheel_vel=qd[:, 3:],
+                        body_disp=zs, wheel_disp=q[:, 3:], body_acc=body_acc,
+                        wheel_acc=wheel_acc, road=road)
+    c, b = controller(t, state)
+    c = np.broadcast_to(np.asarray(c, dtype=float), zs.shape)
+    b = np.broadcast_to(np.asarray(b, dtype=float), zs.shape)
+    if not (np.min(c) >= 0 and np.min(b) >= 0 and np.isfinite(np.sum(c + b))):
+        raise InputError("controller", f"c={c.min():g}, b={b.min():g} at t={t:g}",
+                         "must return finite, non-negative damping and inertance")
+    return c, b
+
+
 def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
                       duration: float = 5.0, dt: float = 1e-3, *,
                       tyre: MagicFormulaTyre | None = None, hold_speed: bool = True,
                       slip_ratio: Callable[[float], Any] | None = None,
-                      road: Any = None) -> HandlingResult:
+                      road: Any = None, controller: Controller | None = None) -> HandlingResult:
     """Simulate the 10-DOF model with fixed-step Dormand–Prince 5.
 
     Parameters
@@ -281,6 +315,10 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
         ``slip_ratio(t)`` -> imposed longitudinal slip per corner, (4,) or (n_batch, 4).
     road : None, callable or array_like
         Road heights under the wheels, as for the ride model, m.
+    controller : callable, optional
+        Per-corner ``controller(t, CornerState) -> (c, b)``, the same hook as
+        :func:`~dihw.vehicle.full_car.simulate_full_car`: held over each step,
+        accelerations from the previous sample.
 
     Returns
     -------
@@ -294,9 +332,12 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
     if abs(n_steps * dt - duration) > 1e-9 * max(duration, 1.0):
         raise InputError("duration", duration, f"must be a positive multiple of dt = {dt:g} s")
     n = n_steps + 1
-    p = _plant(car, tyre or MagicFormulaTyre(), hold_speed)
-    n_batch = int(np.size(steer(0.0)))
     zg = road_function(road, n, dt)
+    n_batch = max(int(np.size(steer(0.0))), zg(0.0).shape[0])
+    c_now = np.broadcast_to(car.c, (n_batch, 4))
+    b_now = np.broadcast_to(car.b, (n_batch, 4))
+    p = _plant(car, tyre or MagicFormulaTyre(), hold_speed, b_now)
+    geo = car.geometry
 
     def inputs(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         d = np.broadcast_to(np.asarray(steer(t), dtype=float), (n_batch,))
@@ -306,7 +347,7 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
 
     def rhs_full(t: float, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict, np.ndarray]:
         d, k, z = inputs(t)
-        wd, tyres = _forces(p, xs, d, k, z, hold_speed)
+        wd, tyres = _forces(p, xs, d, k, z, hold_speed, c_now)
         psi, u, v = xs[:, 2], xs[:, 10], xs[:, 11]
         kin = np.stack([u * np.cos(psi) - v * np.sin(psi), u * np.sin(psi) + v * np.cos(psi),
                         xs[:, 12]], axis=1)
@@ -321,14 +362,22 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
     out_wd = np.empty((n_batch, n, 10))
     out_steer = np.empty((n_batch, n))
     tyre_hist = {key: np.empty((n_batch, n, 4)) for key in ("fz", "fy", "fx", "alpha")}
+    body_acc = wheel_acc = np.zeros((n_batch, 4))
     for j in range(n):
         t = j * dt
+        if controller is not None:
+            c_now, b_new = _corner_setting(controller, t, xs, geo, body_acc, wheel_acc,
+                                           np.broadcast_to(zg(t), (n_batch, 4)))
+            if not np.array_equal(b_new, b_now):
+                b_now = b_new
+                p = replace(p, minv=_mass_matrix_inverse(car, b_now, hold_speed))
         k1, wd, tyres, d = rhs_full(t, xs)
+        body_acc, wheel_acc = wd[:, 3:6] @ geo.T, wd[:, 6:]
         out[:, j], out_wd[:, j], out_steer[:, j] = xs, wd, d
         for key, val in tyres.items():
             tyre_hist[key][:, j] = val
         if not np.all(np.isfinite(xs)):
-            raise InputError("manoeuvre", f"t = {t:g} s", "the simulation diverged")
+            raise SolverError(f"the handling simulation diverged at t = {t:g} s")
         if j < n - 1:
             xs = dp5_step(rhs, t, xs, dt, k1)
     return HandlingResult(t=np.arange(n) * dt, position=out[..., :3], q=out[..., 3:10],
