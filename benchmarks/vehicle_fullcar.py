@@ -7,7 +7,8 @@ time with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6, the controller
 evaluated inside the right-hand side), measured in the same run. Then the
 passive car on the same road: the DP5 step as one linear map against the
 generic stage-by-stage DP5 (same answer to round-off). Also the exact
-stationary covariance (Lyapunov) per design.
+stationary covariance (Lyapunov) per design, and the 10-DOF handling model:
+a batch of step steers in one run against the same manoeuvres run one by one.
 
 Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root.
 """
@@ -24,6 +25,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from dihw.vehicle.full_car import load_full_car, simulate_full_car, state_space
+from dihw.vehicle.handling import simulate_handling, step_steer
 
 CAR = load_full_car(Path(__file__).resolve().parents[1] / "tests" / "data" / "full_car_study.toml")
 DURATION, DT = 5.0, 1e-3
@@ -99,3 +101,16 @@ if __name__ == "__main__":
           f"(max difference {dev_lin:.1e} m); linear map / solve_ivp loop: "
           f"{n_batch / t_fast * t_base:.0f}x")
     print(f"exact stationary covariance (Lyapunov, 18 states): {1 / t_lyap:9.1f} designs/s")
+
+    angles = np.radians(np.linspace(0.5, 4.0, 8))
+    steers = [step_steer(a, 0.1, 0.1) for a in angles]
+    t0 = time.perf_counter()
+    batch = simulate_handling(CAR, lambda t: np.array([f(t) for f in steers]), 20.0,
+                              duration=1.0, dt=2e-3)
+    t_hb = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    singles = [simulate_handling(CAR, f, 20.0, duration=1.0, dt=2e-3) for f in steers]
+    t_hs = time.perf_counter() - t0
+    dev_h = max(np.max(np.abs(batch.yaw_rate[i] - r.yaw_rate[0])) for i, r in enumerate(singles))
+    print(f"handling, 8 step steers (1 s at 2 ms): batched {t_hb:.2f} s, one by one {t_hs:.2f} s, "
+          f"ratio {t_hs / t_hb:.1f}x (max yaw-rate difference {dev_h:.1e} rad/s)")

@@ -79,6 +79,16 @@ def test_steady_lateral_load_transfer_balances_the_overturning_moment(cornering)
     assert phi > 0  # and rolls the body outwards (left side up)
 
 
+def test_steady_roll_angle_matches_the_closed_form_roll_gradient(cornering):
+    """φ = m_s h a_y / (K_φ − m_s g h), K_φ = Σ t² k k_t/(k + k_t) (springs in series with tyres)."""
+    car = STUDY
+    k_eff = car.k * car.k_t / (car.k + car.k_t)
+    k_roll = car.half_track**2 * np.sum(k_eff)
+    a_y = cornering.w[:, -1, 0] * cornering.w[:, -1, 2]
+    phi = car.m_s * car.h_cg * a_y / (k_roll - car.m_s * GRAVITY * car.h_cg)
+    np.testing.assert_allclose(cornering.q[:, -1, 1], phi, rtol=2e-5)
+
+
 def test_step_steer_yaw_rate_follows_the_linear_bicycle_without_roll_coupling(no_roll_coupling):
     car, res = no_roll_coupling
     ref = bicycle_yaw_rate(car, res.steer[0], res.t)
