@@ -72,6 +72,27 @@ def test_unit_strings_and_bad_parameters():
         STUDY.replace(k=[1.0, 2.0])
 
 
+def test_per_axle_half_tracks(tmp_path):
+    text = (DATA / "full_car_study.toml").read_text()
+    same = tmp_path / "same.toml"
+    same.write_text(text.replace("half_track = 0.74",
+                                 'half_track = 0.74\nt_f = "0.74 m"\nt_r = 0.74'))
+    assert load_full_car(same).half_track_rear is None
+    wide = tmp_path / "wide.toml"
+    wide.write_text(text.replace("half_track = 0.74", "t_f = 0.74\nt_r = 0.80"))
+    car = load_full_car(wide)
+    np.testing.assert_allclose(car.geometry[:, 1], [0.74, -0.74, 0.80, -0.80])
+    # symmetric heave still gives no roll, and a roll stiffness uses both tracks
+    res = simulate_full_car(car, step_road(0.05, [0, 1, 2, 3], 501), duration=0.5)
+    assert np.max(np.abs(res.q[..., 1])) < 1e-15
+    k_roll = car.stiffness_matrix()[1, 1]
+    assert k_roll == pytest.approx(2 * (0.74**2 * 17000 + 0.80**2 * 22000), rel=1e-12)
+    none = tmp_path / "none.toml"
+    none.write_text(text.replace("half_track = 0.74", "t_f = 0.74"))
+    with pytest.raises(InputError, match="half_track"):
+        load_full_car(none)
+
+
 def test_load_file_errors(tmp_path):
     bad = tmp_path / "car.toml"
     bad.write_text("[quarter_car]\nm_s = 1\n")

@@ -80,7 +80,7 @@ def test_steady_lateral_load_transfer_balances_the_overturning_moment(cornering)
 
 
 def test_steady_roll_angle_matches_the_closed_form_roll_gradient(cornering):
-    """φ = m_s h a_y / (K_φ − m_s g h), K_φ = Σ t² k k_t/(k + k_t) (springs in series with tyres)."""
+    """φ = m_s h a_y / (K_φ − m_s g h), K_φ = Σ t² k k_t/(k + k_t) (spring and tyre in series)."""
     car = STUDY
     k_eff = car.k * car.k_t / (car.k + car.k_t)
     k_roll = car.half_track**2 * np.sum(k_eff)

@@ -134,11 +134,13 @@ class FullCar:
         Per corner (FL, FR, RL, RR): unsprung mass (kg), spring (N/m),
         damper (N·s/m), parallel inertance (kg), tyre stiffness (N/m).
     half_track : float
-        Half of the track, m (both axles).
+        Half of the front track, m (and of the rear one unless ``half_track_rear``).
     l_f, l_r : float
         Distances of the front and rear axles from the sprung centre of mass, m.
     h_cg : float, optional
         Height of the sprung centre of mass above the ground, m (handling only).
+    half_track_rear : float, optional
+        Half of the rear track, m, when it differs from the front.
     """
 
     m_s: float
@@ -154,9 +156,10 @@ class FullCar:
     l_f: float
     l_r: float
     h_cg: float | None = None
+    half_track_rear: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("m_s", "I_x", "I_y", "I_z", "half_track", "l_f", "l_r"):
+        for name in ("m_s", "I_x", "I_y", "I_z", "half_track", "l_f", "l_r"):  # > 0
             object.__setattr__(self, name, float(_check(f"full_car.{name}", getattr(self, name))))
         for name, positive in (("m_u", True), ("k", True), ("c", False), ("b", False),
                                ("k_t", True)):
@@ -166,19 +169,24 @@ class FullCar:
         if self.h_cg is not None:
             object.__setattr__(self, "h_cg",
                                float(_check("full_car.h_cg", self.h_cg, positive=False)))
+        if self.half_track_rear is not None:
+            object.__setattr__(self, "half_track_rear",
+                               float(_check("full_car.half_track_rear", self.half_track_rear)))
 
     @classmethod
     def from_axles(cls, *, m_s: float, I_x: float, I_y: float, I_z: float, m_uf: float,
                    m_ur: float, k_f: float, k_r: float, c_f: float, c_r: float, k_t: float,
                    half_track: float, l_f: float, l_r: float, b_f: float = 0.0,
-                   b_r: float = 0.0, h_cg: float | None = None) -> FullCar:
+                   b_r: float = 0.0, h_cg: float | None = None,
+                   half_track_rear: float | None = None) -> FullCar:
         """Build a left/right symmetric car from front and rear axle values (SI)."""
         def pair(front: float, rear: float) -> list[float]:
             return [front, front, rear, rear]
 
         return cls(m_s=m_s, I_x=I_x, I_y=I_y, I_z=I_z, m_u=pair(m_uf, m_ur), k=pair(k_f, k_r),
                    c=pair(c_f, c_r), b=pair(b_f, b_r), k_t=pair(k_t, k_t),
-                   half_track=half_track, l_f=l_f, l_r=l_r, h_cg=h_cg)
+                   half_track=half_track, l_f=l_f, l_r=l_r, h_cg=h_cg,
+                   half_track_rear=half_track_rear)
 
     def replace(self, **changes: Any) -> FullCar:
         """A copy with some fields changed."""
@@ -198,7 +206,7 @@ class FullCar:
     @property
     def geometry(self) -> np.ndarray:
         """G (4, 3): body corner heights = G (z, φ, θ)."""
-        return corner_geometry(self.half_track, self.l_f, self.l_r)
+        return corner_geometry(self.half_track, self.l_f, self.l_r, self.half_track_rear)
 
     @property
     def deflection_map(self) -> np.ndarray:
@@ -253,10 +261,12 @@ class FullCar:
         return np.sqrt(lam) / (2.0 * math.pi), modes
 
 
-def corner_geometry(half_track: float, l_f: float, l_r: float) -> np.ndarray:
-    """Rows (1, y_i, −x_i) of the corners FL, FR, RL, RR, (4, 3)."""
+def corner_geometry(half_track: float, l_f: float, l_r: float,
+                    half_track_rear: float | None = None) -> np.ndarray:
+    """Rows (1, y_i, −x_i) of the corners FL, FR, RL, RR, (4, 3); lengths in m."""
+    t_r = half_track if half_track_rear is None else half_track_rear
     x = np.array([l_f, l_f, -l_r, -l_r])
-    y = np.array([half_track, -half_track, half_track, -half_track])
+    y = np.array([half_track, -half_track, t_r, -t_r])
     return np.column_stack([np.ones(4), y, -x])
 
 
@@ -612,7 +622,9 @@ def _full_car_model() -> type:
         c_f: Quantity("damping")
         c_r: Quantity("damping")
         k_t: Quantity("stiffness")
-        half_track: Quantity("length")
+        half_track: Quantity("length") | None = None
+        t_f: Quantity("length") | None = None
+        t_r: Quantity("length") | None = None
         l_f: Quantity("length")
         l_r: Quantity("length")
         b_f: Quantity("mass") = 0.0
@@ -625,8 +637,10 @@ def _full_car_model() -> type:
 def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
     """Build a :class:`FullCar` from a ``[full_car]`` table (numbers SI or unit strings).
 
-    Keys: m_s, I_x, I_y, I_z, m_uf, m_ur, k_f, k_r, c_f, c_r, k_t, half_track,
-    l_f, l_r, and optionally b_f, b_r (parallel inertance, kg) and h_cg (m).
+    Keys: m_s, I_x, I_y, I_z, m_uf, m_ur, k_f, k_r, c_f, c_r, k_t, l_f, l_r,
+    half_track (both axles) or t_f and t_r (front and rear half tracks, which
+    take precedence), and optionally b_f, b_r (parallel inertance, kg) and
+    h_cg (m).
     """
     from dihw.io.schema import validate
 
@@ -640,6 +654,11 @@ def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
                 raise InputError(f"{where}.{key}", value, "must not be negative")
         elif value <= 0:
             raise InputError(f"{where}.{key}", value, "must be positive")
+    t_f = values.pop("t_f") or values["half_track"]
+    t_r = values.pop("t_r") or values["half_track"]
+    if t_f is None or t_r is None:
+        raise InputError(f"{where}.half_track", None, "give half_track, or both t_f and t_r")
+    values.update(half_track=t_f, half_track_rear=None if t_r == t_f else t_r)
     return FullCar.from_axles(**values)
 
 

@@ -58,7 +58,6 @@ __all__ = [
 ]
 
 _X = np.array([1.0, 1.0, -1.0, -1.0])  # sign of x_i
-_Y = np.array([1.0, -1.0, 1.0, -1.0])  # sign of y_i
 
 
 def step_steer(amplitude: float, t_start: float = 0.5,
@@ -156,7 +155,7 @@ def _plant(car: FullCar, tyre: MagicFormulaTyre, hold_speed: bool, b: np.ndarray
                          "the handling model needs the centre-of-mass height")
     h = car.h_cg
     x = _X * np.array([car.l_f, car.l_f, car.l_r, car.l_r])
-    y = _Y * car.half_track
+    y = car.geometry[:, 1]
     m = car.m_s + float(np.sum(car.m_u))
     s_x = float(np.sum(car.m_u * x))
     fz0 = car.static_equilibrium()["tyre_load"]
