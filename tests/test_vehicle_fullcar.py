@@ -326,6 +326,8 @@ def test_bad_simulation_inputs():
         simulate_full_car(STUDY, np.zeros((1000, 4)), duration=1.0)
     with pytest.raises(InputError, match=r"\(n_samples, 4\)"):
         simulate_full_car(STUDY, np.zeros((1001, 3)), duration=1.0)
+    with pytest.raises(InputError, match="transpose"):
+        simulate_full_car(STUDY, np.zeros((4, 1001)), duration=1.0)
     with pytest.raises(InputError, match="multiple of dt"):
         simulate_full_car(STUDY, None, duration=1.0005)
     with pytest.raises(InputError, match="non-negative damping"):

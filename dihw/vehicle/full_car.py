@@ -337,6 +337,9 @@ def road_function(road: Any, n_samples: int, dt: float) -> Callable[[float], np.
                              "must return 4 heights (FL, FR, RL, RR) or (n_batch, 4)")
         return call
     z = np.asarray(road, dtype=float)
+    if z.ndim == 2 and z.shape[0] == 4 and z.shape[1] != 4:
+        raise InputError("road", f"array of shape {z.shape}",
+                         "is wheels × time; pass its transpose, shape (n_samples, 4)")
     if z.ndim == 2:
         z = z[None]
     if z.ndim != 3 or z.shape[-1] != 4:
