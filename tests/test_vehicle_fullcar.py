@@ -266,6 +266,20 @@ def test_transfer_function_matches_steady_sine_response():
         np.testing.assert_allclose(measured, h[row], rtol=2e-5)
 
 
+def test_delayed_rear_input_follows_the_phase_convention_of_the_spectrum():
+    """Rear wheel sees the front road τ later: Y = (H_f + H_r e^{−jωτ}) U, as the spectrum uses."""
+    f, tau = 1.2, 0.138
+    w = 2 * math.pi * f
+    res = simulate_full_car(STUDY, lambda t: 0.01 * np.array(
+        [math.sin(w * t), 0.0, math.sin(w * (t - tau)), 0.0]), duration=9.0)
+    h = state_space(STUDY).transfer(w)[0]
+    tail = res.t > 7.0
+    basis = np.column_stack([np.sin(w * res.t[tail]), np.cos(w * res.t[tail])])
+    coef, *_ = np.linalg.lstsq(basis, res.qdd[0, tail, 2], rcond=None)
+    measured = (coef[0] + 1j * coef[1]) / 0.01
+    np.testing.assert_allclose(measured, h[2, 0] + h[2, 2] * np.exp(-1j * w * tau), rtol=1e-4)
+
+
 def test_lyapunov_covariance_matches_frequency_integral():
     lin = state_space(STUDY)
     intensity, omega_c = 2e-4, 0.5
@@ -282,6 +296,29 @@ def test_lyapunov_covariance_matches_frequency_integral():
         assert cov[row, row] == pytest.approx(var, rel=1e-5)
     with pytest.raises(InputError, match="intensity"):
         lin.stationary_covariance(np.ones((3, 3)), omega_c)
+
+
+def test_delayed_road_covariance_limits():
+    lin = state_space(STUDY)
+    w, wc = 2e-4, 0.5
+    both = np.kron(np.ones((2, 2)), np.eye(2))  # rear = front, tracks independent
+    got = lin.delayed_road_covariance(w, wc, delay=0.0)
+    np.testing.assert_allclose(np.diag(got), np.diag(lin.stationary_covariance(w * both, wc)),
+                               rtol=1e-6)
+    got = lin.delayed_road_covariance(w, wc, delay=0.0, track_correlation=1.0)
+    same = lin.stationary_covariance(w * np.ones((4, 4)), wc)
+    np.testing.assert_allclose(np.diag(got), np.diag(same), rtol=1e-6, atol=1e-12)
+    assert got[1, 1] < 1e-12 * got[0, 0]  # identical tracks: no roll
+    # with I_y = m_s l_f l_r and identical tracks (no roll to couple the axles) the front
+    # corners ignore the rear road, so the delay cannot matter for them, while pitch does
+    decoupled = state_space(STUDY.replace(I_y=STUDY.m_s * STUDY.l_f * STUDY.l_r))
+    tau = (STUDY.l_f + STUDY.l_r) / 20.0
+    v0 = np.diag(decoupled.delayed_road_covariance(w, wc, 0.0, track_correlation=1.0))
+    v1 = np.diag(decoupled.delayed_road_covariance(w, wc, tau, track_correlation=1.0))
+    np.testing.assert_allclose(v1[[3, 4, 7, 8]], v0[[3, 4, 7, 8]], rtol=1e-6)
+    assert abs(v1[2] / v0[2] - 1) > 0.05
+    with pytest.raises(InputError, match="track_correlation"):
+        lin.delayed_road_covariance(w, wc, tau, track_correlation=1.5)
 
 
 # --- controller hook, batches, inputs ----------------------------------------------------

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -736,6 +737,57 @@ class LinearFullCar:
         p = solve_continuous_lyapunov(a, -bw @ w @ bw.T)
         c = np.hstack([self.C, self.D])
         return c @ p @ c.T
+
+    def delayed_road_covariance(self, intensity: float, omega_c: float, delay: float,
+                                track_correlation: float = 0.0,
+                                epsrel: float = 1e-9) -> np.ndarray:
+        """Output covariance under two road tracks with the rear wheels delayed.
+
+        Left and right tracks are filtered white noise as in
+        :meth:`stationary_covariance` (intensity W, cut-off ω_c) with a
+        frequency-independent coherence ρ; the rear wheels see the front
+        wheels' road ``delay`` seconds later (wheelbase / speed). A delay has
+        no finite state space, so this integrates the exact spectrum,
+        σ² = (1/π) ∫₀^∞ Re(H S_u Hᴴ) dω with S_u = W/(ω² + ω_c²) ·
+        [[R, e^{jωτ} R], [e^{−jωτ} R, R]], R = [[1, ρ], [ρ, 1]], adaptively.
+
+        Parameters
+        ----------
+        intensity : float
+            W of each track, m²/s.
+        omega_c : float
+            Shaping-filter cut-off, rad/s.
+        delay : float
+            Rear-wheel delay τ, s (≥ 0).
+        track_correlation : float
+            Coherence ρ of left and right tracks, in [−1, 1].
+        epsrel : float
+            Relative tolerance of the quadrature.
+
+        Returns
+        -------
+        numpy.ndarray
+            Covariance of the outputs, (n_out, n_out), SI.
+        """
+        from scipy.integrate import quad_vec
+
+        w_int = float(_check("intensity", intensity, positive=False))
+        omega_c = float(_check("omega_c", omega_c))
+        delay = float(_check("delay", delay, positive=False))
+        rho = float(_check("track_correlation", track_correlation, positive=None))
+        if abs(rho) > 1:
+            raise InputError("track_correlation", rho, "must lie in [-1, 1]")
+        coh = np.array([[1.0, rho], [rho, 1.0]])
+
+        def integrand(omega: float) -> np.ndarray:
+            h = self.transfer(omega)[0]
+            shift = np.exp(1j * omega * delay)
+            s_u = np.block([[coh, shift * coh], [np.conj(shift) * coh, coh]])
+            return (h @ s_u @ h.conj().T).real * (w_int / (omega**2 + omega_c**2) / math.pi)
+
+        edges = [0.0, omega_c, 10.0, 100.0, 1000.0, np.inf]
+        return sum(quad_vec(integrand, a, b, epsrel=epsrel, epsabs=0.0, limit=2000)[0]
+                   for a, b in pairwise(edges))
 
 
 def state_space(car: FullCar) -> LinearFullCar:
