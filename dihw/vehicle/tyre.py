@@ -27,8 +27,10 @@ F_x = (s_x/ρ) F_x0(ρ κ_m), F_y = (s_y/ρ) F_y0(ρ α_m). It reduces exactly t
 the pure-slip curves when the other slip is zero, keeps the small-slip
 stiffnesses, and the resultant can never leave the friction ellipse
 (F_x/D_x)² + (F_y/D_y)² ≤ 1, because each pure curve is at most its D and
-the direction cosines square-sum to one. It is the normalised-slip idea of
-the 1987 paper in its simplest form, not Pacejka's later weighting functions.
+the direction cosines square-sum to one. It follows the normalised-slip
+idea used with the 1987 model, in the simple form stated here (not Pacejka's
+later weighting functions); the tests check the properties just listed, not
+agreement with combined-slip measurements, which the study does not give.
 """
 
 from __future__ import annotations
