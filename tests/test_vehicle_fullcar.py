@@ -250,6 +250,22 @@ def test_dp5_step_response_matches_matrix_exponential():
     np.testing.assert_allclose(y[:, 3:7], res.deflection[0], atol=1e-12)
 
 
+def test_adaptive_solver_agrees_with_fixed_step_dp5():
+    def road(t):
+        return np.array([0.02 * math.sin(7.0 * t), 0.0, 0.01 * math.sin(3.0 * t), 0.0])
+
+    car = STUDY.replace(b=[4.0, 4.0, 6.0, 6.0])
+    fixed = simulate_full_car(car, road, duration=1.0)
+    adaptive = simulate_full_car(car, road, duration=1.0, method="adaptive", rtol=1e-9)
+    np.testing.assert_allclose(adaptive.q, fixed.q, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(adaptive.qdd, fixed.qdd, rtol=0, atol=1e-6)
+    with pytest.raises(InputError, match="needs method='dp5'"):
+        simulate_full_car(car, road, duration=0.01, method="adaptive",
+                          controller=lambda t, s: (car.c, car.b))
+    with pytest.raises(InputError, match="method"):
+        simulate_full_car(car, road, duration=0.01, method="rk4")
+
+
 def test_transfer_function_matches_steady_sine_response():
     f = 1.5
     w = 2 * math.pi * f

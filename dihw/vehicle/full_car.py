@@ -457,7 +457,7 @@ def _batch_size(*arrays: Any) -> int:
 
 def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt: float = 1e-3,
                       *, controller: Controller | None = None, c: Any = None, b: Any = None,
-                      x0: Any = None) -> FullCarResult:
+                      x0: Any = None, method: str = "dp5", rtol: float = 1e-8) -> FullCarResult:
     """Simulate the 7-DOF ride model with fixed-step Dormand–Prince 5.
 
     Parameters
@@ -477,6 +477,11 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         a batch of designs; default the car's.
     x0 : array_like, optional
         Initial (q, q̇), (14,) or (n_batch, 14); default static equilibrium.
+    method : {"dp5", "adaptive"}
+        Fixed-step DP5 at ``dt``, or scipy's adaptive DOP853 (passive cars
+        only: a per-step controller needs the fixed step), sampled at ``dt``.
+    rtol : float
+        Relative tolerance of the adaptive method (absolute: 1e-6 of it, SI).
 
     Returns
     -------
@@ -521,6 +526,12 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         stacked = np.concatenate([q, z, c_now * (qd @ s_t)], axis=1)
         return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
 
+    if method not in ("dp5", "adaptive"):
+        raise InputError("method", method, "expected 'dp5' or 'adaptive'")
+    if method == "adaptive":
+        if controller is not None:
+            raise InputError("method", method, "a per-step controller needs method='dp5'")
+        return _run_adaptive(car, rhs, c_now, b_now, x, zg, n, dt, rtol)
     if controller is None and not callable(road):
         return _run_linear_map(car, op, c_now, b_now, x, zg, n, dt)
 
@@ -562,6 +573,30 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
                          road=road_hist, c=out_c.transpose(1, 0, 2),
                          b=out_b.transpose(1, 0, 2), car=car)
+
+
+def _run_adaptive(car: FullCar, rhs: Callable[[float, np.ndarray], np.ndarray], c: np.ndarray,
+                  b: np.ndarray, x: np.ndarray, zg: Callable[[float], np.ndarray], n: int,
+                  dt: float, rtol: float) -> FullCarResult:
+    """The whole batch as one system through scipy's DOP853, sampled on the output grid."""
+    from scipy.integrate import solve_ivp
+
+    from dihw.errors import SolverError
+
+    n_batch = x.shape[0]
+    t_grid = np.arange(n) * dt
+    sol = solve_ivp(lambda t, y: rhs(t, y.reshape(n_batch, 14)).ravel(), (0.0, t_grid[-1]),
+                    x.ravel(), method="DOP853", t_eval=t_grid, rtol=rtol, atol=1e-6 * rtol,
+                    max_step=0.05)
+    if not sol.success:
+        raise SolverError(f"adaptive full-car integration failed: {sol.message}")
+    xs = sol.y.T.reshape(n, n_batch, 14)
+    acc = np.stack([rhs(t, xk)[:, 7:] for t, xk in zip(t_grid, xs, strict=True)])
+    road = np.stack([np.broadcast_to(zg(t), (n_batch, 4)) for t in t_grid], axis=1)
+    xs, acc = xs.transpose(1, 0, 2), acc.transpose(1, 0, 2)
+    return FullCarResult(t=t_grid, q=xs[..., :7], qd=xs[..., 7:], qdd=acc, road=road,
+                         c=np.broadcast_to(c[:, None, :], (n_batch, n, 4)),
+                         b=np.broadcast_to(b[:, None, :], (n_batch, n, 4)), car=car)
 
 
 def _apply_over_time(mat: np.ndarray, series: np.ndarray) -> np.ndarray:
