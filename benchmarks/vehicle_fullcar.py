@@ -1,0 +1,116 @@
+"""Benchmark: batched fixed-step DP5 of the 7-DOF full car against a per-design solve_ivp loop.
+
+Case: 5 s of a front-left 0.1 m road step at 1 ms, a two-state skyhook damper
+(900/1500 N·s/m) on every corner, and a batch of designs that differ in the
+parallel inertance. The baseline integrates the same model one design at a
+time with ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-6, the controller
+evaluated inside the right-hand side), measured in the same run. Then the
+passive car on the same road: the DP5 step as one linear map against the
+generic stage-by-stage DP5 (same answer to round-off). Also the exact
+stationary covariance (Lyapunov) per design, and the 10-DOF handling model:
+a batch of step steers in one run against the same manoeuvres run one by one.
+
+Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from dihw.vehicle.full_car import load_full_car, simulate_full_car, state_space
+from dihw.vehicle.handling import simulate_handling, step_steer
+
+CAR = load_full_car(Path(__file__).resolve().parents[1] / "tests" / "data" / "full_car_study.toml")
+DURATION, DT = 5.0, 1e-3
+
+
+def skyhook(t, s):
+    return np.where(s.body_vel * (s.body_vel - s.wheel_vel) > 0, 1500.0, 900.0), B
+
+
+def baseline_one(b_corner: np.ndarray) -> np.ndarray:
+    car = CAR.replace(b=b_corner)
+    minv = np.linalg.inv(car.mass_matrix())
+    kmat, emat, geo = car.stiffness_matrix(), car.road_matrix(), car.geometry
+    zg = np.array([0.1, 0.0, 0.0, 0.0])
+
+    def rhs(t, x):
+        q, qd = x[:7], x[7:]
+        zsd = geo @ qd[:3]
+        c = np.where(zsd * (zsd - qd[3:]) > 0, 1500.0, 900.0)
+        qdd = minv @ (-kmat @ q - car.damping_matrix(c) @ qd + emat @ zg)
+        return np.concatenate([qd, qdd])
+
+    t_eval = np.arange(round(DURATION / DT) + 1) * DT
+    sol = solve_ivp(rhs, (0, DURATION), np.zeros(14), t_eval=t_eval, rtol=1e-6, atol=1e-9)
+    return sol.y
+
+
+if __name__ == "__main__":
+    n_batch = int(sys.argv[1]) if len(sys.argv) > 1 else 128
+    B = np.linspace(0.0, 20.0, n_batch)[:, None] * np.ones(4)
+    road = np.zeros((round(DURATION / DT) + 1, 4))
+    road[:, 0] = 0.1
+
+    def best_of_two(run):
+        """Fastest of two runs (the first also pays for touching fresh memory)."""
+        times = []
+        for _ in range(2):
+            t0 = time.perf_counter()
+            out = run()
+            times.append(time.perf_counter() - t0)
+        return out, min(times)
+
+    res, t_batch = best_of_two(
+        lambda: simulate_full_car(CAR, road, DURATION, DT, controller=skyhook, b=B))
+
+    n_base = 4
+    t0 = time.perf_counter()
+    for i in range(n_base):
+        y = baseline_one(B[i * (n_batch // n_base)])
+    t_base = (time.perf_counter() - t0) / n_base
+    dev = np.max(np.abs(y[0] - res.q[(n_base - 1) * (n_batch // n_base), :, 0]))
+
+    fast, t_fast = best_of_two(lambda: simulate_full_car(CAR, road, DURATION, DT, b=B))
+    generic, t_generic = best_of_two(lambda: simulate_full_car(
+        CAR, road, DURATION, DT, b=B, controller=lambda t, s: (CAR.c, B)))
+    dev_lin = np.max(np.abs(fast.q - generic.q))
+
+    t0 = time.perf_counter()
+    n_lyap = 200
+    for i in range(n_lyap):
+        state_space(CAR.replace(b=B[i % n_batch])).stationary_covariance(2e-4, 0.5)
+    t_lyap = (time.perf_counter() - t0) / n_lyap
+
+    rate_batch = n_batch / t_batch
+    print(f"batched DP5 (1 ms, {n_batch} designs, switching skyhook): {rate_batch:9.1f} sims/s "
+          f"({t_batch:.2f} s)")
+    print(f"per-design solve_ivp RK45 loop (baseline):          {1 / t_base:9.1f} sims/s")
+    print(f"ratio batched / baseline: {rate_batch * t_base:.1f}x "
+          f"(max heave difference {dev:.2e} m)")
+    print(f"passive, DP5 as one linear map ({n_batch} designs):  {n_batch / t_fast:9.1f} sims/s")
+    print(f"passive, generic stage-by-stage DP5:              {n_batch / t_generic:9.1f} sims/s")
+    print(f"ratio linear map / generic: {t_generic / t_fast:.1f}x "
+          f"(max difference {dev_lin:.1e} m); linear map / solve_ivp loop: "
+          f"{n_batch / t_fast * t_base:.0f}x")
+    print(f"exact stationary covariance (Lyapunov, 18 states): {1 / t_lyap:9.1f} designs/s")
+
+    angles = np.radians(np.linspace(0.5, 4.0, 8))
+    steers = [step_steer(a, 0.1, 0.1) for a in angles]
+    t0 = time.perf_counter()
+    batch = simulate_handling(CAR, lambda t: np.array([f(t) for f in steers]), 20.0,
+                              duration=1.0, dt=2e-3)
+    t_hb = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    singles = [simulate_handling(CAR, f, 20.0, duration=1.0, dt=2e-3) for f in steers]
+    t_hs = time.perf_counter() - t0
+    dev_h = max(np.max(np.abs(batch.yaw_rate[i] - r.yaw_rate[0])) for i, r in enumerate(singles))
+    print(f"handling, 8 step steers (1 s at 2 ms): batched {t_hb:.2f} s, one by one {t_hs:.2f} s, "
+          f"ratio {t_hs / t_hb:.1f}x (max yaw-rate difference {dev_h:.1e} rad/s)")
