@@ -115,7 +115,17 @@ def _range(text: str, option: str, with_count: bool):
 
 @click.group("vehicle")
 def group() -> None:
-    """Quarter-car vehicle models: simulate, sweep parameters, Pareto fronts (SI units)."""
+    """Vehicle models: quarter car (simulate, sweep, pareto), full car and handling (SI units)."""
+
+
+def _add_full_car_commands() -> None:
+    from dihw.cli import vehicle_full
+
+    for command in vehicle_full.commands:
+        group.add_command(command)
+
+
+_add_full_car_commands()
 
 
 @group.command("simulate")
