@@ -40,10 +40,44 @@ def simulate_adaptive(
 ) -> QuarterCarResponse:
     """Simulate each design with ``solve_ivp`` (adaptive step) and sample every ``dt`` (s).
 
+    Parameters
+    ----------
+    car : QuarterCar
+        One design or a batch (array parameters); the designs of a batch are
+        integrated one after another, each with its own ``solve_ivp`` call.
+    road : Road
+        Profile z_g(x), m; the wheel is at x = speed·t and the profile must
+        cover 0..speed·duration.
+    controller : Controller, optional
+        Control law evaluated continuously inside the right-hand side; passive
+        if omitted. Laws that use the relative acceleration are refused.
+    speed : float
+        Forward speed, m/s.
+    duration : float
+        Simulated time, s (a whole number of output steps ``dt``).
+    dt : float
+        Spacing of the output samples, s (read from the dense output; it
+        does not limit the solver's own step, which is at most 0.01 s).
+    rtol : float
+        Relative tolerance of ``solve_ivp`` (dimensionless).
+    atol : float
+        Absolute tolerance of ``solve_ivp``, in the units of each state
+        (m for displacements, m/s for velocities).
+    method : str
+        ``solve_ivp`` integration method, for example "RK45", "DOP853", "Radau".
+
+    Returns
+    -------
+    QuarterCarResponse
+        Samples at t = 0, dt, ..., duration; accelerations are the right-hand
+        side at each sample, c, b and force the controller's setting there.
+
     Raises
     ------
     InputError
         For an acceleration-based controller (algebraic loop) or bad settings.
+    SolverError
+        If ``solve_ivp`` fails for a design.
     """
     controller = controller or Passive()
     if controller.uses_acceleration:

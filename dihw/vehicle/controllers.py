@@ -408,6 +408,27 @@ CONTROLLERS: dict[str, Any] = {
 def make_controller(name: str, **params: Any) -> Controller:
     """Build a controller by name (a key of :data:`CONTROLLERS`) with its parameters.
 
+    Parameters
+    ----------
+    name : str
+        Control law, a key of :data:`CONTROLLERS` ("passive", "skyhook",
+        "case6", "lqr_active", ...).
+    **params
+        Keyword parameters of that law, scalars or per-design arrays in SI:
+        damping c_min, c_max, c_low, c_high, c_sky, c_gnd (N·s/m), inertance
+        b_on (kg), displacement threshold a (m), blend alpha (-, in [0, 1]),
+        gear ratios k_gr_hard, k_gr_soft (-), LQR ``gains`` (N/m, N·s/m).
+        For "lqr_active" and "lqr_semiactive" without ``gains``, the weights
+        q_acc, q_defl, q_tyre, r and an optional ``car`` (:class:`QuarterCar`,
+        default ``QuarterCar()``) are passed to
+        :func:`dihw.vehicle.lqr.lqr_gains` to compute them; a ``car`` given to
+        any other law is ignored.
+
+    Returns
+    -------
+    Controller
+        The control law, ready for the simulators.
+
     Raises
     ------
     InputError

@@ -84,6 +84,17 @@ class ForceVelocityTable:
 def read_force_velocity_csv(path: str | os.PathLike[str]) -> ForceVelocityTable:
     """Read a damper curve CSV with columns ``velocity_m_s`` and ``force_N``.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file: strut velocity in m/s and damper force in N, one point a
+        row; lines starting with ``#`` are comments, other columns are ignored.
+
+    Returns
+    -------
+    ForceVelocityTable
+        The curve (a table with only v >= 0 mirrored as an odd function).
+
     Raises
     ------
     DataFileError

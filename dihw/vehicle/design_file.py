@@ -143,6 +143,26 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str
 
     Changing ``controller.name`` or ``road.type`` drops that table's other keys
     from the file (they belong to the old law or road).
+
+    Parameters
+    ----------
+    data : dict
+        Raw design mapping as read from the TOML file (table name → table);
+        it is not modified (each top-level table is copied).
+    overrides : dict
+        Dotted key "table.key" → new value, in the form the file takes (an SI
+        number or a unit string such as "6 kg"); values are parsed and
+        checked later, when the design is validated. A missing table is created.
+
+    Returns
+    -------
+    dict
+        The design mapping with the overrides applied.
+
+    Raises
+    ------
+    InputError
+        For a key without a "table." prefix or whose table is not a table.
     """
     out = {k: dict(v) if isinstance(v, dict) else v for k, v in data.items()}
     for key in ("controller.name", "road.type"):
@@ -194,7 +214,26 @@ def load_vehicle_design(
 
 
 def load_full_car(path: str | os.PathLike[str]) -> FullCarParameters:
-    """Read the ``[full_car]`` table of a design file into SI values."""
+    """Read the ``[full_car]`` table of a design file into SI values.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML design file; its ``[full_car]`` values are SI numbers or
+        unit strings ("1200 kg", "2.5 m").
+
+    Returns
+    -------
+    FullCarParameters
+        The validated table, every quantity in SI units (kg, kg·m², N/m,
+        N·s/m, m).
+
+    Raises
+    ------
+    InputError
+        If the file is missing or not TOML, has no ``[full_car]`` table, or a
+        key is unknown, missing or has a bad value or unit.
+    """
     data = load_toml(path)
     if "full_car" not in data:
         raise InputError(f"{os.fspath(path)}:full_car", None, "table is required")
@@ -216,6 +255,27 @@ def build_road(spec: dict[str, Any], *, speed: float = 20.0, duration: float = 5
     ``iso``: class ("A".."H"), convention ("iso" | "study"), count, seed, n_min, n_max
     (cycle/m). ``noise``: class, convention, seed, n_c (cycle/m), dx (m),
     length (m; default speed × duration + 10 m).
+
+    Parameters
+    ----------
+    spec : dict
+        The ``[road]`` mapping: ``type`` (default "step") and that road's keys;
+        lengths (height, depth, length, position, dx, start; m) and spatial
+        frequencies (n_min, n_max, n_c; cycle/m) as SI numbers or unit strings.
+    speed : float
+        Forward speed, m/s; only sets the default length of a noise road.
+    duration : float
+        Simulated time, s; only sets the default length of a noise road.
+
+    Returns
+    -------
+    Road
+        The road profile z_g(x), m.
+
+    Raises
+    ------
+    InputError
+        For an unknown road type or key, or a bad value or unit.
     """
     spec = dict(spec)
     kind = spec.pop("type", "step")

@@ -51,7 +51,32 @@ def _split(values: dict[str, Any]) -> tuple[dict, dict, dict]:
 
 def build_batch(design: VehicleDesign, values: dict[str, Any] | None = None
                 ) -> tuple[QuarterCar, Controller]:
-    """Car and controller of ``design`` with some parameters replaced by per-design arrays."""
+    """Car and controller of ``design`` with some parameters replaced by per-design arrays.
+
+    Parameters
+    ----------
+    design : VehicleDesign
+        A loaded design file; car or layout values may only be replaced when
+        it describes a single design.
+    values : dict, optional
+        Parameter name (see the module doc; optional prefix ``quarter_car.``,
+        ``layout.`` or ``controller.``) → scalar or 1-D array with one entry
+        per design, in SI units (kg, N/m, N·s/m, m, ratios dimensionless).
+        A layout value on a parallel-layout file switches it to the gear
+        layout (k_gr, m_gr) or else to the series layout.
+
+    Returns
+    -------
+    tuple of (QuarterCar, Controller)
+        The batched car and the controller built from the design's
+        ``[controller]`` table with the controller values replaced.
+
+    Raises
+    ------
+    InputError
+        For an unknown prefix, batched car values on a batch design file, or
+        an invalid car or controller parameter.
+    """
     car_v, layout_v, ctl_v = _split(values or {})
     car = design.car
     if car_v or layout_v:
@@ -198,6 +223,34 @@ def sweep_grid(
     """Full-factorial sweep: every combination of the ``grid`` values, as a DataFrame.
 
     Columns: the parameters, then the metrics with units in their names.
+
+    Parameters
+    ----------
+    design : VehicleDesign
+        A loaded design file (car, controller, road, simulation); the grid
+        values replace its own.
+    grid : dict
+        Parameter name (as in :func:`build_batch`) → scalar or 1-D sequence of
+        values in SI units.
+    metrics : tuple of str
+        Names from :data:`METRICS`.
+    exact : bool
+        If True, the stationary RMS from the Lyapunov equation (passive linear
+        car on the design's 'iso' or 'noise' road, RMS metrics only); if
+        False, simulate with the engine :func:`evaluate_design` chooses.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per combination (the last parameter varies fastest): the
+        parameter columns named as in ``grid``, then one column per metric,
+        e.g. ``rms_acceleration_m_s2``, ``rms_tyre_load_N``, ``rms_deflection_m``.
+
+    Raises
+    ------
+    InputError
+        For an empty grid, an unknown parameter or metric, or a design the
+        chosen engine cannot evaluate.
     """
     import pandas as pd
 

@@ -264,7 +264,27 @@ class FullCar:
 
 def corner_geometry(half_track: float, l_f: float, l_r: float,
                     half_track_rear: float | None = None) -> np.ndarray:
-    """Rows (1, y_i, −x_i) of the corners FL, FR, RL, RR, (4, 3); lengths in m."""
+    """Rows (1, y_i, −x_i) of the corners FL, FR, RL, RR, (4, 3); lengths in m.
+
+    Parameters
+    ----------
+    half_track : float
+        Half of the front track, m: the front corners are at y = ±half_track
+        (y left); also the rear one unless ``half_track_rear`` is given.
+    l_f : float
+        Distance from the sprung centre of mass forward to the front axle, m.
+    l_r : float
+        Distance from the sprung centre of mass back to the rear axle, m.
+    half_track_rear : float, optional
+        Half of the rear track, m, when it differs from the front.
+
+    Returns
+    -------
+    numpy.ndarray
+        G, (4, 3): the body height above corner i is G[i] · (z, φ, θ) with
+        heave z (m), roll φ and pitch θ (rad); the first column is 1, the
+        others are lengths in m.
+    """
     t_r = half_track if half_track_rear is None else half_track_rear
     x = np.array([l_f, l_f, -l_r, -l_r])
     y = np.array([half_track, -half_track, t_r, -t_r])
@@ -680,6 +700,26 @@ def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
     half_track (both axles) or t_f and t_r (front and rear half tracks, which
     take precedence), and optionally b_f, b_r (parallel inertance, kg) and
     h_cg (m).
+
+    Parameters
+    ----------
+    data : dict
+        The ``[full_car]`` mapping: masses (kg), inertias (kg·m²),
+        stiffnesses (N/m), damping (N·s/m), lengths (m), as SI numbers or
+        unit strings.
+    where : str
+        Location named in error messages, e.g. "car.toml:full_car".
+
+    Returns
+    -------
+    FullCar
+        A left/right symmetric car built with :meth:`FullCar.from_axles`.
+
+    Raises
+    ------
+    InputError
+        For an unknown or missing key, a bad value or unit, a negative c_f,
+        c_r, b_f, b_r or h_cg, a non-positive other value, or no track width.
     """
     from dihw.io.schema import validate
 
@@ -702,7 +742,24 @@ def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
 
 
 def load_full_car(path: Any) -> FullCar:
-    """Read the ``[full_car]`` table of a TOML design file into a :class:`FullCar`."""
+    """Read the ``[full_car]`` table of a TOML design file into a :class:`FullCar`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML design file (keys as in :func:`full_car_from_mapping`).
+
+    Returns
+    -------
+    FullCar
+        The car, SI units.
+
+    Raises
+    ------
+    InputError
+        If the file is missing or not TOML, has no ``[full_car]`` table, or a
+        value is bad.
+    """
     from dihw.io.toml_file import load_toml
 
     data = load_toml(path)
@@ -826,7 +883,20 @@ class LinearFullCar:
 
 
 def state_space(car: FullCar) -> LinearFullCar:
-    """The passive (constant c, b) 7-DOF model in state-space form."""
+    """The passive (constant c, b) 7-DOF model in state-space form.
+
+    Parameters
+    ----------
+    car : FullCar
+        The car; its own per-corner damping c (N·s/m) and inertance b (kg)
+        are held constant.
+
+    Returns
+    -------
+    LinearFullCar
+        ẋ = A x + B z_g, y = C x + D z_g with x = (q, q̇) and the outputs
+        named in ``outputs``.
+    """
     minv = np.linalg.inv(car.mass_matrix())
     kmat, cmat, emat = car.stiffness_matrix(), car.damping_matrix(), car.road_matrix()
     a = np.block([[np.zeros((7, 7)), np.eye(7)], [-minv @ kmat, -minv @ cmat]])

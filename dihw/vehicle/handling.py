@@ -474,6 +474,25 @@ def linear_bicycle(car: FullCar, speed: float,
     Uses the same masses (whole car, centre-of-mass offset S_x/m), yaw
     inertia I_z about the sprung centre of mass, and the magic formula's
     cornering stiffness at the static corner loads.
+
+    Parameters
+    ----------
+    car : FullCar
+        The car (masses, I_z, l_f, l_r; its static tyre loads set the
+        cornering stiffnesses).
+    speed : float
+        Constant forward speed u, m/s (non-zero; the model is linearised
+        about it).
+    tyre : MagicFormulaTyre, optional
+        Tyre whose cornering stiffness dF_y/dα (N/rad) at each corner's static
+        load gives the axle stiffnesses C_f, C_r; the default
+        ``MagicFormulaTyre()`` (the Bakker 1987 fit) if omitted.
+
+    Returns
+    -------
+    LinearBicycle
+        State matrices for x = (v, r) (m/s, rad/s) driven by the front
+        road-wheel angle (rad), with C_f, C_r, a, b and the understeer gradient.
     """
     tyre = tyre or MagicFormulaTyre()
     fz0 = car.static_equilibrium()["tyre_load"]

@@ -36,7 +36,20 @@ OUTPUTS = ("rms_acceleration", "rms_tyre_load", "rms_deflection")
 
 
 def road_velocity_intensity(roughness: float, speed: float) -> float:
-    """Two-sided white-noise intensity W = 2π² n0² G_d(n0) V, m²/s, of ISO road velocity."""
+    """Two-sided white-noise intensity W = 2π² n0² G_d(n0) V, m²/s, of ISO road velocity.
+
+    Parameters
+    ----------
+    roughness : float
+        ISO 8608 roughness G_d(n0) at n0 = 0.1 cycle/m, m³ (waviness w = 2).
+    speed : float
+        Forward speed V, m/s.
+
+    Returns
+    -------
+    float
+        W, m²/s.
+    """
     return 2.0 * np.pi**2 * N0**2 * roughness * speed
 
 
@@ -188,6 +201,28 @@ def lyapunov_batch(a: np.ndarray, q: np.ndarray, chunk: int = 4096) -> np.ndarra
 
     Uses the symmetric Kronecker form (s(s+1)/2 unknowns), assembled for the
     whole batch with one sparse product, and one batched dense solve.
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        State matrices A, (n, s, s), 1/s.
+    q : numpy.ndarray
+        Symmetric right-hand sides Q, (n, s, s) (for a stationary covariance
+        W B Bᵀ, in state units² per s).
+    chunk : int
+        Designs solved together: bounds the memory of the dense systems,
+        chunk × (s(s+1)/2)² floats; the result does not depend on it.
+
+    Returns
+    -------
+    numpy.ndarray
+        P, (n, s, s), symmetric; the units of Q times s (a covariance in
+        state units²).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If a design's Lyapunov operator is singular (an undamped mode).
     """
     n, s, _ = a.shape
     op, rhs_index, unknown = _lyapunov_operator(s)
@@ -214,6 +249,33 @@ def stationary_rms(
 
     Give ``roughness`` G_d(n0) (m³) or an ISO ``road_class`` with ``convention``.
     The road velocity is treated as white noise (ISO w = 2 over all n).
+
+    Parameters
+    ----------
+    car : QuarterCar
+        One design or a batch, linear elements only (any layout, no table
+        damper), asymptotically stable.
+    roughness : float, optional
+        G_d(n0) at n0 = 0.1 cycle/m, m³; takes precedence over ``road_class``.
+    road_class : str, optional
+        ISO 8608 class "A".."H" (class A when neither this nor ``roughness``
+        is given).
+    convention : str
+        Class means: "iso" (the standard's, A = 16e-6 m³) or "study" (A = 4e-6 m³).
+    speed : float
+        Forward speed, m/s.
+
+    Returns
+    -------
+    dict
+        ``rms_acceleration`` (m/s²), ``rms_tyre_load`` (N), ``rms_deflection``
+        (m), each of shape (n_designs,).
+
+    Raises
+    ------
+    InputError
+        For a non-positive roughness or speed, a table damper, or a design
+        with no stationary response (undamped or unstable).
     """
     from dihw.vehicle.roads import iso_roughness
 
@@ -248,6 +310,25 @@ def transfer_function(car: QuarterCar, frequency: Any, output: str = "accelerati
 
     ``output``: "acceleration" (m/s² per m), "tyre_load" (N/m), "deflection" (m/m),
     "body" (z_s/z_g). ``frequency`` in Hz.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        One design or a batch, linear elements only (any layout, no table damper).
+    frequency : array_like
+        Frequencies, Hz (scalar or 1-D).
+    output : str
+        "acceleration", "tyre_load", "deflection" or "body".
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex response, (n_designs, n_freq), in the units above.
+
+    Raises
+    ------
+    InputError
+        For an unknown output or a table damper.
     """
     lin = linear_model(car)
     rows = {"acceleration": lin.acceleration, "tyre_load": lin.tyre_load,
@@ -273,8 +354,27 @@ def transfer_function(car: QuarterCar, frequency: Any, output: str = "accelerati
 def step_response(car: QuarterCar, t: Any, height: float = 0.1) -> dict[str, np.ndarray]:
     """Exact response to a road step of ``height`` (m) at t = 0, at times ``t`` (s).
 
-    Returns arrays (n_t, n_designs): z_s (m), a_s (m/s²), tyre_load (N), deflection (m).
     The step is an impulse h δ(t) of road velocity: x(0⁺) = h B, then x(t) = e^{At} x(0⁺).
+
+    Parameters
+    ----------
+    car : QuarterCar
+        One design or a batch, linear elements only (any layout, no table damper).
+    t : array_like
+        Strictly increasing, non-negative times, s (1-D).
+    height : float
+        Step height, m.
+
+    Returns
+    -------
+    dict
+        Arrays (n_t, n_designs): ``z_s`` (m), ``a_s`` (m/s²), ``tyre_load``
+        (dynamic, N) and ``deflection`` (z_u − z_s, m).
+
+    Raises
+    ------
+    InputError
+        For times that are not increasing and non-negative, or a table damper.
     """
     from scipy.linalg import expm
 

@@ -27,8 +27,35 @@ def simulate_linear(
 ) -> QuarterCarResponse:
     """DP5 fixed-step response of passive linear quarter cars (any linear layout).
 
-    Parameters as :func:`~dihw.vehicle.quarter_car_sim.simulate_quarter_car`
-    (no controller). Returns the same :class:`QuarterCarResponse`.
+    Same arithmetic as :func:`~dihw.vehicle.quarter_car_sim.simulate_quarter_car`
+    without a controller.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        One design or a batch with linear elements only (parallel, series or
+        gear layout; no table damper).
+    road : Road
+        Profile z_g(x), m; the wheel is at x = speed·t and the profile must
+        cover 0..speed·duration.
+    speed : float
+        Forward speed, m/s (> 0).
+    duration : float
+        Simulated time, s (a whole number of steps ``dt``).
+    dt : float
+        Fixed step, s (the study: 1 ms).
+
+    Returns
+    -------
+    QuarterCarResponse
+        Samples at t = 0, dt, ..., duration; c and b are the car's own values,
+        force is zero.
+
+    Raises
+    ------
+    InputError
+        For a non-positive speed, a bad step or duration, a road that is too
+        short, or a table damper.
     """
     if not speed > 0:
         raise InputError("speed", speed, "must be positive (m/s)")

@@ -56,7 +56,28 @@ def _side(text: str, field: str) -> tuple[dict[str, float], float]:
 
 
 def parse_constraint(text: str) -> LinearConstraint:
-    """Parse "lhs <= rhs" (or <, >=, >) with linear terms into a :class:`LinearConstraint`."""
+    """Parse "lhs <= rhs" (or <, >=, >) with linear terms into a :class:`LinearConstraint`.
+
+    Parameters
+    ----------
+    text : str
+        The constraint, e.g. "k_gr_hard - k_gr_soft <= -0.1" or
+        "2*c_min >= c_max": each side a sum of terms ``[±][number[*]]name`` or
+        constants, names being design variables whose values are in SI units
+        (so constants carry those units). A strict ``<`` or ``>`` is treated
+        as ``<=`` or ``>=``.
+
+    Returns
+    -------
+    LinearConstraint
+        The constraint rearranged as Σ coefficients[name] · x_name <= bound,
+        with ``text`` kept for messages.
+
+    Raises
+    ------
+    InputError
+        If there is no comparison operator or a side is empty or not linear terms.
+    """
     for op in ("<=", ">=", "<", ">"):
         if op in text:
             lhs, rhs = text.split(op, 1)

@@ -61,7 +61,31 @@ class _Arrays:
 
 
 def suspension_derivative(p: _Arrays, x: np.ndarray, z_g: np.ndarray, s: Setting) -> np.ndarray:
-    """dx/dt of the batch at state ``x`` (rows as in the module doc), road ``z_g`` (m)."""
+    """dx/dt of the batch at state ``x`` (rows as in the module doc), road ``z_g`` (m).
+
+    Parameters
+    ----------
+    p : _Arrays
+        The car's parameters broadcast to the batch, built once per simulation
+        with ``_Arrays.of(car)`` (masses kg, stiffnesses N/m, the gear, the
+        series branch and the table damper, if any).
+    x : numpy.ndarray
+        State, shape (n_states, n): z_s, z_u (m), ż_s, ż_u (m/s), then the
+        branch node y (m) and, for an inertial node, ẏ (m/s).
+    z_g : numpy.ndarray
+        Road height under the wheel, m, shape (n,) (or broadcastable to it).
+    s : Setting
+        Element settings held over the step: damping c (N·s/m; unused when the
+        car has a table damper), inertance b (kg), optional active force (N)
+        and optional gear ratio k_gr (-).
+
+    Returns
+    -------
+    numpy.ndarray
+        dx/dt, the shape of ``x``: velocities (m/s) in the position rows and
+        accelerations (m/s²) in the velocity rows (ẏ, m/s, in row 4 for a
+        first-order node).
+    """
     z_s, z_u, v_s, v_u = x[0], x[1], x[2], x[3]
     z_r = z_u - z_s
     v_r = v_u - v_s

@@ -56,7 +56,22 @@ def iso_roughness(road_class: str, convention: str = "iso") -> float:
 
 
 def iso8608_psd(n: Any, roughness: float, waviness: float = 2.0) -> np.ndarray:
-    """One-sided displacement PSD G_d(n) = G_d(n0)(n/n0)^(−w), m³, at n (cycle/m)."""
+    """One-sided displacement PSD G_d(n) = G_d(n0)(n/n0)^(−w), m³, at n (cycle/m).
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequencies, cycle/m (> 0).
+    roughness : float
+        G_d(n0), the PSD at n0 = 0.1 cycle/m, m³ (see :func:`iso_roughness`).
+    waviness : float
+        Exponent w (dimensionless); ISO 8608 uses 2.
+
+    Returns
+    -------
+    numpy.ndarray
+        G_d(n), m³ (m² per cycle/m), the shape of ``n``.
+    """
     return roughness * (np.asarray(n, dtype=float) / N0) ** (-waviness)
 
 
@@ -301,6 +316,24 @@ def wheel_inputs(
     Front wheels are at x = V t, rear wheels at x = V t − L (delayed by L/V).
     ``t`` may have any shape (for example (steps, 6) solver stage times).
 
+    Parameters
+    ----------
+    left : Road
+        Profile under the left wheels (FL, RL), z_g(x) in m.
+    right : Road
+        Profile under the right wheels (FR, RR), z_g(x) in m.
+    t : array_like
+        Times, s, any shape.
+    speed : float
+        Forward speed V, m/s (> 0).
+    wheelbase : float
+        Front-to-rear axle distance L, m (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        Heights, m, shape (4, *t.shape), order FL, FR, RL, RR.
+
     Raises
     ------
     InputError
@@ -327,6 +360,35 @@ def wheel_stage_inputs(
 
     The default fractions are the Dormand–Prince 5 stages; uniform grids use
     each road's fast :meth:`Road.sample_uniform`. Order FL, FR, RL, RR.
+
+    Parameters
+    ----------
+    left : Road
+        Profile under the left wheels (FL, RL), z_g(x) in m.
+    right : Road
+        Profile under the right wheels (FR, RR), z_g(x) in m.
+    speed : float
+        Forward speed V, m/s (> 0); front wheels at x = V t, rear at V t − L.
+    wheelbase : float
+        Front-to-rear axle distance L, m (> 0); each track must cover
+        −L .. V dt (steps − 1 + max fraction).
+    dt : float
+        Step, s (> 0).
+    steps : int
+        Number of steps n = 0 .. steps − 1 (>= 1).
+    stage_fractions : array_like
+        Stage offsets c_i as fractions of ``dt`` (dimensionless).
+
+    Returns
+    -------
+    numpy.ndarray
+        Heights, m, shape (4, steps, n_stages).
+
+    Raises
+    ------
+    InputError
+        If speed, wheelbase, dt or steps are not positive, or a track is
+        shorter than needed.
     """
     if not speed > 0:
         raise InputError("speed", speed, "must be positive")
