@@ -1,0 +1,142 @@
+"""Assembly of the speed-independent operators (done once per problem).
+
+Weak form of  -div(nu grad A) + sigma (j omega A + s u.grad A) = J_s + curl_z(nu B_r):
+
+    K  = int nu grad(phi_j).grad(phi_i)               (stiffness)
+    M  = int sigma phi_j phi_i                         (eddy mass, times j omega)
+    C  = int sigma_moving (u.grad phi_j) phi_i         (motion, times speed s)
+    f  = int J_s phi_i + int nu (B_rx d_y phi_i - B_ry d_x phi_i)
+
+u is the velocity per unit speed (translation: a unit vector; rotation:
+(-y, x)). SUPG element data (streamline diffusion and the consistent
+j omega part) are kept per element so that any speed only re-weights them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["Operators", "assemble_operators"]
+
+
+@dataclass(frozen=True, eq=False)
+class Operators:
+    """Full-space (unreduced) operators; see module docstring."""
+
+    K: sp.csr_matrix
+    M: sp.csr_matrix
+    C: sp.csr_matrix
+    f: np.ndarray
+    supg_rows: np.ndarray
+    supg_cols: np.ndarray
+    supg_elem: np.ndarray
+    supg_diff: np.ndarray
+    supg_mass: np.ndarray
+    robin: sp.csr_matrix | None
+    robin_f: np.ndarray | None
+
+
+def _q(arr: np.ndarray, nq: int) -> np.ndarray:
+    return np.repeat(np.asarray(arr, dtype=float)[:, None], nq, axis=1)
+
+
+def assemble_operators(basis, coeff: dict, motion, h: np.ndarray, degree: int,
+                       robin_basis=None, robin_data=None) -> Operators:
+    """Assemble K, M, C, f and SUPG element data on ``basis`` (scikit-fem).
+
+    ``coeff`` holds per-element arrays: nu, sigma, moving (bool), brx, bry, js (complex).
+    """
+    from skfem import BilinearForm, LinearForm
+    from skfem.helpers import dot, grad
+
+    nq = basis.X.shape[1]
+    nu = _q(coeff["nu"], nq)
+    sig = _q(coeff["sigma"], nq)
+    sig_m = _q(coeff["sigma"] * coeff["moving"], nq)
+
+    @BilinearForm
+    def stiff(u, v, w):
+        return w.nu * dot(grad(u), grad(v))
+
+    @BilinearForm
+    def mass(u, v, w):
+        return w.sig * u * v
+
+    def _vel(w):
+        if motion is None:
+            return 0 * w.x[0], 0 * w.x[1]
+        return motion.velocity(w.x[0], w.x[1])
+
+    @BilinearForm
+    def advect(u, v, w):
+        ux, uy = _vel(w)
+        return w.sig * (ux * u.grad[0] + uy * u.grad[1]) * v
+
+    @LinearForm
+    def source(v, w):
+        return w.js * v + w.nu * (w.brx * v.grad[1] - w.bry * v.grad[0])
+
+    K = stiff.assemble(basis, nu=nu)
+    M = mass.assemble(basis, sig=sig)
+    C = advect.assemble(basis, sig=sig_m)
+    js = coeff["js"]
+    kw = dict(nu=nu, brx=_q(coeff["brx"], nq), bry=_q(coeff["bry"], nq))
+    f = source.assemble(basis, js=_q(js.real, nq), **kw) + 1j * source.assemble(
+        basis, js=_q(js.imag, nq), nu=nu, brx=0 * nu, bry=0 * nu)
+
+    moving = np.flatnonzero(coeff["moving"] & (coeff["sigma"] > 0))
+    rows = cols = elem = dd = dm = np.zeros(0)
+    if motion is not None and moving.size:
+        sub = basis.with_elements(moving) if hasattr(basis, "with_elements") else None
+        if sub is None:  # pragma: no cover - old scikit-fem
+            raise RuntimeError("scikit-fem >= 8 needed for SUPG")
+        nqs = sub.X.shape[1]
+        # tau sigma |u|^2 (uhat.grad)^2 with tau = h / (2 |s| |u|) * xi: speed-free part
+        hh = _q(h[moving] / degree, nqs)
+        ss = _q(coeff["sigma"][moving], nqs)
+
+        @BilinearForm
+        def sd(u, v, w):
+            ux, uy = _vel(w)
+            un = np.sqrt(ux ** 2 + uy ** 2) + 1e-300
+            return w.s * w.h / (2 * un) * (ux * u.grad[0] + uy * u.grad[1]) * (
+                ux * v.grad[0] + uy * v.grad[1])
+
+        @BilinearForm
+        def sm(u, v, w):
+            ux, uy = _vel(w)
+            un = np.sqrt(ux ** 2 + uy ** 2) + 1e-300
+            return w.s * w.h / (2 * un) * u * (ux * v.grad[0] + uy * v.grad[1])
+
+        cd = sd.coo_data(sub, s=ss, h=hh)
+        cm = sm.coo_data(sub, s=ss, h=hh)
+        rows, cols = cd.indices
+        ne = moving.size
+        elem = moving[np.arange(cd.data.size) % ne]
+        dd, dm = cd.data, cm.data
+        if not (np.array_equal(cm.indices[0], rows) and np.array_equal(cm.indices[1], cols)):
+            raise RuntimeError("inconsistent SUPG element data")  # pragma: no cover
+    R = Rf = None
+    if robin_basis is not None:
+        radius, bx, by = robin_data
+        nu0 = coeff["nu0"]
+
+        @BilinearForm
+        def rob(u, v, w):
+            return nu0 / radius * u * v
+
+        def _rhs(part):
+            @LinearForm
+            def rf(v, w):
+                a0 = part(bx) * w.x[1] - part(by) * w.x[0]
+                return nu0 * 2 * a0 / radius * v
+            return rf.assemble(robin_basis)
+
+        R = rob.assemble(robin_basis)
+        Rf = _rhs(np.real) + 1j * _rhs(np.imag)
+    return Operators(K=K, M=M, C=C, f=f, supg_rows=np.asarray(rows), supg_cols=np.asarray(cols),
+                     supg_elem=np.asarray(elem, dtype=np.int64), supg_diff=np.asarray(dd),
+                     supg_mass=np.asarray(dm), robin=R, robin_f=Rf)
