@@ -35,6 +35,7 @@ class Operators:
     supg_elem: np.ndarray
     supg_diff: np.ndarray
     supg_mass: np.ndarray
+    supg_lap: np.ndarray
     robin: sp.csr_matrix | None
     robin_f: np.ndarray | None
 
@@ -43,11 +44,34 @@ def _q(arr: np.ndarray, nq: int) -> np.ndarray:
     return np.repeat(np.asarray(arr, dtype=float)[:, None], nq, axis=1)
 
 
+def _p2_laplacians(p: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Laplacian (constant) of the six P2 basis functions on each straight triangle.
+
+    Local order as scikit-fem's ElementTriP2: vertices 0, 1, 2, then edges
+    (0,1), (1,2), (0,2); with barycentrics l_k: vertex l(2l - 1) -> 4 |grad l|^2,
+    edge 4 l_a l_b -> 8 grad l_a . grad l_b.
+    """
+    e1 = p[:, t[1]] - p[:, t[0]]
+    e2 = p[:, t[2]] - p[:, t[0]]
+    det = e1[0] * e2[1] - e1[1] * e2[0]
+    g1 = np.array([e2[1], -e2[0]]) / det
+    g2 = np.array([-e1[1], e1[0]]) / det
+    g0 = -(g1 + g2)
+    g = (g0, g1, g2)
+
+    def dot(a, b):
+        return a[0] * b[0] + a[1] * b[1]
+
+    return np.array([4 * dot(g[0], g[0]), 4 * dot(g[1], g[1]), 4 * dot(g[2], g[2]),
+                     8 * dot(g[0], g[1]), 8 * dot(g[1], g[2]), 8 * dot(g[0], g[2])])
+
+
 def assemble_operators(basis, coeff: dict, motion, h: np.ndarray, degree: int,
                        robin_basis=None, robin_data=None) -> Operators:
     """Assemble K, M, C, f and SUPG element data on ``basis`` (scikit-fem).
 
-    ``coeff`` holds per-element arrays: nu, sigma, moving (bool), brx, bry, js (complex).
+    ``coeff`` holds per-element arrays nu, sigma, moving (bool), brx, bry and the source
+    current density js (complex) at the quadrature points, shape (n_elements, n_q).
     """
     from skfem import BilinearForm, LinearForm
     from skfem.helpers import dot, grad
@@ -84,11 +108,11 @@ def assemble_operators(basis, coeff: dict, motion, h: np.ndarray, degree: int,
     C = advect.assemble(basis, sig=sig_m)
     js = coeff["js"]
     kw = dict(nu=nu, brx=_q(coeff["brx"], nq), bry=_q(coeff["bry"], nq))
-    f = source.assemble(basis, js=_q(js.real, nq), **kw) + 1j * source.assemble(
-        basis, js=_q(js.imag, nq), nu=nu, brx=0 * nu, bry=0 * nu)
+    f = source.assemble(basis, js=np.real(js), **kw) + 1j * source.assemble(
+        basis, js=np.imag(js), nu=nu, brx=0 * nu, bry=0 * nu)
 
     moving = np.flatnonzero(coeff["moving"] & (coeff["sigma"] > 0))
-    rows = cols = elem = dd = dm = np.zeros(0)
+    rows = cols = elem = dd = dm = dl = np.zeros(0)
     if motion is not None and moving.size:
         sub = basis.with_elements(moving) if hasattr(basis, "with_elements") else None
         if sub is None:  # pragma: no cover - old scikit-fem
@@ -117,8 +141,32 @@ def assemble_operators(basis, coeff: dict, motion, h: np.ndarray, degree: int,
         ne = moving.size
         elem = moving[np.arange(cd.data.size) % ne]
         dd, dm = cd.data, cm.data
+        dl = np.zeros(dd.size)
         if not (np.array_equal(cm.indices[0], rows) and np.array_equal(cm.indices[1], cols)):
             raise RuntimeError("inconsistent SUPG element data")  # pragma: no cover
+        if degree == 2:
+            # consistent P2 residual: the diffusion term -nu lap(A) is constant per element
+            nn = _q(coeff["nu"][moving], nqs)
+
+            @LinearForm
+            def sl(v, w):
+                ux, uy = _vel(w)
+                un = np.sqrt(ux ** 2 + uy ** 2) + 1e-300
+                return -w.n * w.h / (2 * un) * (ux * v.grad[0] + uy * v.grad[1])
+
+            g = sl.coo_data(sub, n=nn, h=hh).data.reshape(6, ne)
+            lap = _p2_laplacians(basis.mesh.p, basis.mesh.t[:, moving])  # (6, ne)
+            edofs = sub.element_dofs
+            ii, jj = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
+            lr = edofs[ii.ravel()].ravel()
+            lc = edofs[jj.ravel()].ravel()
+            ld = (g[ii.ravel()] * lap[jj.ravel()]).ravel()
+            rows = np.concatenate([rows, lr])
+            cols = np.concatenate([cols, lc])
+            elem = np.concatenate([elem, np.tile(moving, 36)])
+            dd = np.concatenate([dd, np.zeros(ld.size)])
+            dm = np.concatenate([dm, np.zeros(ld.size)])
+            dl = np.concatenate([np.zeros(cd.data.size), ld])
     R = Rf = None
     if robin_basis is not None:
         radius, bx, by = robin_data
@@ -139,4 +187,4 @@ def assemble_operators(basis, coeff: dict, motion, h: np.ndarray, degree: int,
         Rf = _rhs(np.real) + 1j * _rhs(np.imag)
     return Operators(K=K, M=M, C=C, f=f, supg_rows=np.asarray(rows), supg_cols=np.asarray(cols),
                      supg_elem=np.asarray(elem, dtype=np.int64), supg_diff=np.asarray(dd),
-                     supg_mass=np.asarray(dm), robin=R, robin_f=Rf)
+                     supg_mass=np.asarray(dm), supg_lap=np.asarray(dl), robin=R, robin_f=Rf)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from dihw.errors import InputError
@@ -25,9 +26,10 @@ class FieldMaterial:
         Electrical conductivity, S/m (>= 0).
     remanence : tuple of float
         Remanent flux density (B_rx, B_ry), T. Non-zero for permanent magnets.
-    current_density : complex
-        Source current density J_z, A/m^2: a real DC value, or a complex phasor
-        (peak amplitude) for time-harmonic solves.
+    current_density : complex or callable
+        Source current density J_z, A/m^2: a real DC value, a complex phasor
+        (peak amplitude) for time-harmonic solves, or a function (x, y) -> J_z of
+        position in m (e.g. a travelling current sheet J0 exp(-j k x)).
     name : str
         Free label used in messages.
     """
@@ -35,7 +37,7 @@ class FieldMaterial:
     mu_r: float = 1.0
     sigma: float = 0.0
     remanence: tuple[float, float] = (0.0, 0.0)
-    current_density: complex = 0.0
+    current_density: complex | Callable = 0.0
     name: str = ""
 
     def __post_init__(self) -> None:
@@ -46,6 +48,8 @@ class FieldMaterial:
             raise InputError(f"{label}.sigma", self.sigma, "conductivity must be >= 0 S/m")
         if len(self.remanence) != 2 or not all(math.isfinite(b) for b in self.remanence):
             raise InputError(f"{label}.remanence", self.remanence, "need two finite values in T")
+        if callable(self.current_density):
+            return
         j = complex(self.current_density)
         if not (math.isfinite(j.real) and math.isfinite(j.imag)):
             raise InputError(f"{label}.current_density", self.current_density, "must be finite")

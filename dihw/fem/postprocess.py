@@ -27,11 +27,11 @@ class FieldAtQuadrature:
         basis = problem.basis
         ar = basis.interpolate(np.real(a))
         ai = basis.interpolate(np.imag(a)) if np.iscomplexobj(a) else None
-        self.A = ar.value + (1j * ai.value if ai is not None else 0)
-        gx = ar.grad[0] + (1j * ai.grad[0] if ai is not None else 0)
-        gy = ar.grad[1] + (1j * ai.grad[1] if ai is not None else 0)
+        self.A = np.asarray(ar) + (1j * np.asarray(ai) if ai is not None else 0)
+        gx = np.asarray(ar.grad[0]) + (1j * ai.grad[0] if ai is not None else 0)
+        gy = np.asarray(ar.grad[1]) + (1j * ai.grad[1] if ai is not None else 0)
         self.Bx, self.By = gy, -gx
-        self.x, self.y = basis.global_coordinates().value
+        self.x, self.y = np.asarray(basis.global_coordinates())
         self.dx = basis.dx
         nq = self.dx.shape[1]
         sig = np.repeat(problem.sigma_e[:, None], nq, axis=1)
@@ -41,7 +41,7 @@ class FieldAtQuadrature:
             mov = np.repeat(problem.moving_e[:, None], nq, axis=1)
             adv = speed * mov * (ux * gx + uy * gy)
         self.J_eddy = -sig * (1j * omega * self.A + adv)
-        self.J = self.J_eddy + np.repeat(problem.js_e[:, None], nq, axis=1)
+        self.J = self.J_eddy + problem.js_q
         self.avg = 0.5 if (omega != 0 or np.iscomplexobj(a)) else 1.0
         self.sigma = sig
 

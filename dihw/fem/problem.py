@@ -121,7 +121,6 @@ class Problem:
             m = mesh.mask(band.regions)
             if np.any(self.sigma_e[m] > 0) or np.any(np.abs(self.mu_e[m] / MU0 - 1) > 1e-12):
                 raise InputError("stress_band.regions", band.regions, "band must be air")
-        self.js_e = np.array([complex(m.current_density) for m in mats])[r]
         self.br_e = np.array([m.remanence for m in mats]).T[:, r]
         self.h_e = mesh.element_size()
         self.mesh_sk = mesh.to_skfem()
@@ -161,8 +160,9 @@ class Problem:
         self.has_gauge = fixed_a.size > 0 or robin_basis is not None
         self.dofmap: DofMap = build_dofmap(doflocs, fixed_a, vals_a, mesh.periodic_x,
                                            antiperiodic)
+        self.js_q = self._source_at_quadrature(mats)
         coeff = dict(nu=self.nu_e, sigma=self.sigma_e, moving=self.moving_e,
-                     brx=self.br_e[0], bry=self.br_e[1], js=self.js_e, nu0=1 / MU0)
+                     brx=self.br_e[0], bry=self.br_e[1], js=self.js_q, nu0=1 / MU0)
         ops: Operators = assemble_operators(self.basis, coeff, motion, self.h_e, self.degree,
                                             robin_basis, robin_data)
         self.ops = ops
@@ -177,6 +177,21 @@ class Problem:
         self.is_complex_source = bool(np.any(np.iscomplex(ops.f)) or np.iscomplexobj(aD) and
                                       np.any(np.imag(aD) != 0))
         self.assembly_time = time.perf_counter() - t0
+
+    def _source_at_quadrature(self, mats) -> np.ndarray:
+        x, y = np.asarray(self.basis.global_coordinates())
+        js = np.zeros(x.shape, dtype=complex)
+        for i, m in enumerate(mats):
+            sel = self.mesh.region_index == i
+            if callable(m.current_density):
+                val = np.asarray(m.current_density(x[sel], y[sel]), dtype=complex)
+                if val.shape != x[sel].shape or not np.all(np.isfinite(val)):
+                    raise InputError(f"materials[{self.mesh.region_names[i]!r}].current_density",
+                                     m.current_density, "must return finite values of x's shape")
+                js[sel] = val
+            else:
+                js[sel] = complex(m.current_density)
+        return js
 
     @property
     def n_dofs(self) -> int:
@@ -215,7 +230,7 @@ class Problem:
             on = pe_entry > 1
             xi = np.zeros_like(pe_entry)
             xi[on] = 1 / np.tanh(pe_entry[on]) - 1 / pe_entry[on]
-            data = abs(speed) * xi * o.supg_diff
+            data = abs(speed) * xi * o.supg_diff + np.sign(speed) * xi * o.supg_lap
             if omega != 0:
                 data = data + 1j * omega * np.sign(speed) * xi * o.supg_mass
             n = self.dofmap.T.shape[0]
