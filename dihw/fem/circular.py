@@ -7,6 +7,7 @@ an outer air circle carrying the far-field condition.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,7 +80,7 @@ class CircularLayout:
         rs = sorted(self.rings, key=lambda g: g.r_in)
         if not rs or rs[0].r_in != 0:
             raise InputError("rings", [g.name for g in rs], "the first ring must start at r = 0")
-        for a, b in zip(rs[:-1], rs[1:], strict=True):
+        for a, b in itertools.pairwise(rs):
             if abs(a.r_out - b.r_in) > 1e-12:
                 raise InputError(f"ring {b.name!r}.r_in", b.r_in,
                                  f"must equal r_out = {a.r_out} of ring {a.name!r} "

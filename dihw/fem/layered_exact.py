@@ -91,7 +91,6 @@ def layered_solution(layers: list[Layer], period: float, target: int, omega: flo
     nl = len(layers)
     if not 0 <= target < nl:
         raise InputError("target", target, f"need 0 <= target < {nl}")
-    ybot = np.concatenate([[0.0], np.cumsum([L.thickness for L in layers])[:-1]])
     fx = fy = loss = 0.0
     used = 0
     last = []

@@ -50,6 +50,52 @@ class _Reduced:
     fC: np.ndarray
 
 
+def _residual(S, x, rhs) -> float:
+    if not np.all(np.isfinite(x)):
+        return np.inf
+    return float(np.linalg.norm(S @ x - rhs) / max(np.linalg.norm(rhs), 1e-300))
+
+
+def _factor_solve(S, rhs, speed: float, omega: float):
+    """Sparse LU with BLAS limited to one thread.
+
+    SuperLU's supernodal kernels gain nothing from BLAS threads at these sizes,
+    and on a loaded machine spinning OpenBLAS threads slow a factorisation down
+    by up to 50x, hence the limit (threadpoolctl, if installed).
+    """
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover
+        return _factor_solve_unlimited(S, rhs, speed, omega)
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _factor_solve_unlimited(S, rhs, speed, omega)
+
+
+def _factor_solve_unlimited(S, rhs, speed: float, omega: float):
+    """Symmetric-pattern ordering without pivoting first (the matrix is structurally
+    symmetric and dominated by the symmetric stiffness: ~4x less fill than COLAMD
+    with pivoting), falling back to partial pivoting if the residual is poor."""
+    try:
+        lu = splu(S, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                  options=dict(SymmetricMode=True))
+        x = lu.solve(rhs)
+        res = _residual(S, x, rhs)
+        if res < 1e-9:
+            return x, res
+    except RuntimeError:
+        pass
+    try:
+        lu = splu(S)
+        x = lu.solve(rhs)
+    except RuntimeError as exc:
+        raise SolverError(f"singular system at speed {speed:g}, omega {omega:g}: {exc} "
+                          "(check that every conductor region is connected to a boundary "
+                          "condition and that no material is degenerate)") from None
+    if not np.all(np.isfinite(x)):
+        raise SolverError(f"non-finite solution at speed {speed:g}, omega {omega:g}")
+    return x, _residual(S, x, rhs)
+
+
 class Problem:
     """A 2-D magnetodynamic problem in A_z, assembled once.
 
@@ -174,8 +220,8 @@ class Problem:
                              C=(T.T @ ops.C @ T).tocsr(), f=T.T @ f,
                              fK=-(T.T @ (Kf @ aD)), fM=-(T.T @ (ops.M @ aD)),
                              fC=-(T.T @ (ops.C @ aD)))
-        self.is_complex_source = bool(np.any(np.iscomplex(ops.f)) or np.iscomplexobj(aD) and
-                                      np.any(np.imag(aD) != 0))
+        self.is_complex_source = bool(np.any(np.iscomplex(ops.f))
+                                      or np.any(np.imag(aD) != 0))
         self.assembly_time = time.perf_counter() - t0
 
     def _source_at_quadrature(self, mats) -> np.ndarray:
@@ -258,15 +304,7 @@ class Problem:
                 f"mesh too coarse for speed {speed:g}: element Peclet number up to {pe_max:.3g} "
                 f"(> 1) in {n_supg} elements; SUPG stabilisation active there, refine the "
                 "moving conductor along the motion", CoarseMeshWarning, stacklevel=3)
-        try:
-            lu = splu(S)
-            x = lu.solve(rhs)
-        except RuntimeError as exc:
-            raise SolverError(f"singular system at speed {speed:g}, omega {omega:g}: {exc}"
-                              ) from None
-        if not np.all(np.isfinite(x)):
-            raise SolverError(f"non-finite solution at speed {speed:g}, omega {omega:g}")
-        res = np.linalg.norm(S @ x - rhs) / max(np.linalg.norm(rhs), 1e-300)
+        x, res = _factor_solve(S, rhs, speed, omega)
         if res > 1e-6:
             raise SolverError(f"solve residual {res:.2e} at speed {speed:g}: system is "
                               "singular or ill-conditioned (check materials and boundaries)")

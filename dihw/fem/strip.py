@@ -12,6 +12,7 @@ rectangle edge, so region boundaries are exact.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -150,7 +151,7 @@ class PeriodicStrip:
         ybr = np.unique(np.round(np.array(
             [self.y_min, self.y_max] + [c for a, _ in pieces for c in a[2:]]), 15))
         ysz = np.full(ybr.size - 1, float(h))
-        for i, (a, b) in enumerate(zip(ybr[:-1], ybr[1:], strict=True)):
+        for i, (a, b) in enumerate(itertools.pairwise(ybr)):
             for box, r in pieces:
                 if box[2] < b - 1e-12 and box[3] > a + 1e-12 and r.name in sizes:
                     ysz[i] = min(ysz[i], sizes[r.name])
