@@ -85,14 +85,19 @@ class PlateUnderMagnets:
         return m
 
     def problem(self, h_x: float = 0.0005, h_plate: float = 0.0005, element: str = "P2",
-                h_air: float = 0.004) -> Problem:
-        """The FE problem (assembled once) with Maxwell-stress bands on both plate faces."""
+                h_air: float = 0.004, refine: float = 1.0) -> Problem:
+        """The FE problem (assembled once) with Maxwell-stress bands on both plate faces.
+
+        ``refine`` divides every element size (for uniform refinement studies).
+        """
+        h_x, h_plate, h_air = h_x / refine, h_plate / refine, h_air / refine
         strip = self.strip()
         sizes = {"plate": h_plate, "gap": self.gap / 4, "band_low": self.band / 2,
                  "magnet_up": self.h_m / 5, "magnet_down": self.h_m / 5}
         if self.back_iron:
             sizes["iron"] = self.iron_t / 5
             sizes["band_low"] = self.iron_gap / 2
+        sizes = {k: val / refine for k, val in sizes.items()}
         mesh = strip.mesh(h=h_air, sizes=sizes, h_x=h_x)
         y0 = self._plate_y()
         low = self.iron_gap if self.back_iron else self.band
