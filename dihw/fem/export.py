@@ -1,0 +1,93 @@
+"""Field export (meshio: VTK/VTU/XDMF for ParaView) and field plots (PNG)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.fem.postprocess import field_at_quadrature
+from dihw.io.atomic import atomic_path
+
+__all__ = ["export_field", "plot_field"]
+
+_FORMATS = {".vtu": "vtu", ".vtk": "vtk", ".xdmf": "xdmf"}
+
+
+def _cell_fields(problem, solution):
+    q = field_at_quadrature(problem, solution.potential, solution.speed, solution.omega)
+    w = q.dx / q.dx.sum(axis=1, keepdims=True)
+
+    def cell(a):
+        return np.sum(a * w, axis=1)
+
+    bmag = np.sqrt(cell(q.mean(q.Bx, q.Bx) + q.mean(q.By, q.By)))
+    loss = np.zeros(problem.mesh.n_elements)
+    c = problem.sigma_e > 0
+    loss[c] = cell(q.mean(q.J_eddy, q.J_eddy))[c] / problem.sigma_e[c]
+    return {"B_rms_T" if q.avg == 0.5 else "B_T": bmag,
+            "Bx_T": cell(np.real(q.Bx)), "By_T": cell(np.real(q.By)),
+            "Jz_A_per_m2": cell(np.real(q.J)), "loss_density_W_per_m3": loss,
+            "region": problem.mesh.region_index.astype(float)}
+
+
+def export_field(problem, solution, path) -> Path:
+    """Write A_z (point data, vertex values) and B, J, loss density, region (cell data).
+
+    Format from the suffix: ``.vtu``, ``.vtk`` or ``.xdmf`` (XML-inline, no HDF5 file).
+    Complex phasors export their real and imaginary parts. Units in the field names.
+    """
+    import meshio
+
+    path = Path(path)
+    fmt = _FORMATS.get(path.suffix.lower())
+    if fmt is None:
+        raise InputError("path", str(path), f"suffix must be one of {sorted(_FORMATS)}")
+    mesh = problem.mesh_sk
+    nv = mesh.p.shape[1]
+    a = np.asarray(solution.potential)[:nv]  # scikit-fem numbers vertex DOFs first
+    pts = np.vstack([mesh.p, np.zeros(nv)]).T
+    point_data = {"Az_Wb_per_m": np.real(a)}
+    if np.iscomplexobj(a):
+        point_data["Az_imag_Wb_per_m"] = np.imag(a)
+    # cell data must follow scikit-fem's element order (its t may be re-sorted per column)
+    cells = _cell_fields(problem, solution)
+    m = meshio.Mesh(pts, [("triangle", mesh.t.T)], point_data=point_data,
+                    cell_data={k: [v] for k, v in cells.items()})
+    with atomic_path(path) as tmp:
+        if fmt == "xdmf":
+            meshio.xdmf.write(str(tmp), m, data_format="XML")
+        else:
+            meshio.write(str(tmp), m, file_format=fmt)
+    return path
+
+
+def plot_field(problem, solution, path, n_lines: int = 30) -> Path:
+    """PNG of |B| (colour, T) with flux lines (contours of A_z) and region outlines."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.tri import Triangulation
+
+    mesh = problem.mesh_sk
+    nv = mesh.p.shape[1]
+    a = np.real(np.asarray(solution.potential)[:nv])
+    tri = Triangulation(mesh.p[0] * 1e3, mesh.p[1] * 1e3, mesh.t.T)
+    cells = _cell_fields(problem, solution)
+    key = "B_rms_T" if "B_rms_T" in cells else "B_T"
+    fig, ax = plt.subplots(figsize=(9, 5))
+    pc = ax.tripcolor(tri, facecolors=cells[key], cmap="viridis", shading="flat")
+    ax.tricontour(tri, a, levels=n_lines, colors="w", linewidths=0.5)
+    fig.colorbar(pc, ax=ax, label=f"|B| ({'RMS, ' if key == 'B_rms_T' else ''}T)")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_aspect("equal")
+    unit = "rad/s" if solution.rotating else "m/s"
+    ax.set_title(f"speed {solution.speed:g} {unit}, omega {solution.omega:g} rad/s")
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    plt.close(fig)
+    return path
