@@ -1,0 +1,172 @@
+"""GetDP side by side with dihw.fem on verification case 1 (plate under a magnet array).
+
+Same structured triangle mesh (exported to gmsh format), first-order nodal
+elements in both codes (GetDP BF_PerpendicularEdge = Lagrange P1 for A_z),
+periodic ends (GetDP Link constraint), A_z = 0 top and bottom, Eulerian motion
+term -sigma (v x curl a) in the plate. Prints drag per unit depth (Lorentz
+integral), loss and wall time for each code next to the exact layered
+solution. GetDP time includes its start-up, mesh reading and post-processing
+(it is a separate process per speed); ours is one assembly plus one solve per
+speed. Needs ``getdp`` on PATH (Debian: apt-get install getdp).
+
+Run from the repository root:  python benchmarks/fem_getdp_case1.py
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from dihw.fem.cases_strip import PlateUnderMagnets
+
+PRO = """
+Group {{
+{groups}
+  Magnets = Region[{{{mag_up}, {mag_down}}}];
+  Plate = Region[{{{plate}}}];
+  Domain = Region[{{{all}}}];
+  NonMag = Region[{{{nonmag}}}];
+  Bottom = Region[{{1001}}]; Top = Region[{{1002}}];
+  Left = Region[{{1003}}]; Right = Region[{{1004}}];
+}}
+Function {{
+  mu0 = 4e-7 * Pi;
+  nu[NonMag] = 1 / mu0;
+  nu[Magnets] = 1 / ({mu_m} * mu0);
+  sigma[Plate] = {sigma};
+  br[Region[{{{mag_up}}}]] = Vector[0, {br}, 0];
+  br[Region[{{{mag_down}}}]] = Vector[0, -{br}, 0];
+  Velocity[] = Vector[{speed}, 0, 0];
+}}
+Constraint {{
+  {{ Name a; Case {{
+      {{ Region Bottom; Value 0; }}
+      {{ Region Top; Value 0; }}
+      {{ Type Link; Region Right; RegionRef Left; Coefficient 1;
+         Function Vector[X[] - {length}, Y[], Z[]]; }}
+  }} }}
+}}
+FunctionSpace {{
+  {{ Name Hcurl_a; Type Form1P;
+    BasisFunction {{ {{ Name se; NameOfCoef ae; Function BF_PerpendicularEdge;
+                       Support Domain; Entity NodesOf[All]; }} }}
+    Constraint {{ {{ NameOfCoef ae; EntityType NodesOf; NameOfConstraint a; }} }}
+  }}
+}}
+Jacobian {{ {{ Name Vol; Case {{ {{ Region All; Jacobian Vol; }} }} }} }}
+Integration {{ {{ Name I1; Case {{ {{ Type Gauss; Case {{
+  {{ GeoElement Triangle; NumberOfPoints 4; }} }} }} }} }} }}
+Formulation {{
+  {{ Name MagDyn; Type FemEquation;
+    Quantity {{ {{ Name a; Type Local; NameOfSpace Hcurl_a; }} }}
+    Equation {{
+      Galerkin {{ [ nu[] * Dof{{d a}}, {{d a}} ]; In Domain; Jacobian Vol; Integration I1; }}
+      Galerkin {{ [ -nu[] * br[], {{d a}} ]; In Magnets; Jacobian Vol; Integration I1; }}
+      Galerkin {{ [ -sigma[] * (Velocity[] /\\ Dof{{d a}}), {{a}} ]; In Plate;
+                  Jacobian Vol; Integration I1; }}
+    }}
+  }}
+}}
+Resolution {{ {{ Name R; System {{ {{ Name A; NameOfFormulation MagDyn; }} }}
+  Operation {{ Generate[A]; Solve[A]; }} }} }}
+PostProcessing {{ {{ Name P; NameOfFormulation MagDyn; Quantity {{
+  {{ Name Fx; Value {{ Integral {{ [ CompX[(sigma[] * (Velocity[] /\\ {{d a}})) /\\ {{d a}}] ];
+      In Plate; Jacobian Vol; Integration I1; }} }} }}
+  {{ Name loss; Value {{ Integral {{ [ sigma[] * SquNorm[Velocity[] /\\ {{d a}}] ];
+      In Plate; Jacobian Vol; Integration I1; }} }} }}
+}} }} }}
+PostOperation {{ {{ Name Po; NameOfPostProcessing P; Operation {{
+  Print[ Fx[Plate], OnGlobal, Format Table, File "fx.txt" ];
+  Print[ loss[Plate], OnGlobal, Format Table, File "loss.txt" ];
+}} }} }}
+"""
+
+
+def write_msh(mesh, path: Path) -> dict:
+    """gmsh 2.2 file: physical tag = region index + 1; boundary lines 1001..1004."""
+    import meshio
+
+    p, t = mesh.points, mesh.triangles
+    x, y = p
+    lines, tags = [], []
+    edges = np.hstack([t[[0, 1]], t[[1, 2]], t[[2, 0]]])
+    es = np.sort(edges, axis=0)
+    uniq, cnt = np.unique(es, axis=1, return_counts=True)
+    bnd = uniq[:, cnt == 1]
+    tol = 1e-9
+    for tag, sel in ((1001, np.all(np.abs(y[bnd] - y.min()) < tol, axis=0)),
+                     (1002, np.all(np.abs(y[bnd] - y.max()) < tol, axis=0)),
+                     (1003, np.all(np.abs(x[bnd] - x.min()) < tol, axis=0)),
+                     (1004, np.all(np.abs(x[bnd] - x.max()) < tol, axis=0))):
+        lines.append(bnd[:, sel].T)
+        tags.append(np.full(sel.sum(), tag))
+    ln, lt = np.vstack(lines), np.concatenate(tags)
+    tt = mesh.region_index + 1
+    m = meshio.Mesh(np.vstack([p, np.zeros(p.shape[1])]).T,
+                    [("triangle", t.T), ("line", ln)],
+                    cell_data={"gmsh:physical": [tt, lt], "gmsh:geometrical": [tt, lt]})
+    meshio.write(path, m, file_format="gmsh22", binary=False)
+    return {n: i + 1 for i, n in enumerate(mesh.region_names)}
+
+
+def run_getdp(workdir: Path, model: PlateUnderMagnets, tags: dict, speed: float):
+    groups = "\n".join(f"  R_{n} = Region[{{{k}}}];" for n, k in tags.items())
+    pro = PRO.format(groups=groups, mag_up=tags["magnet_up"], mag_down=tags["magnet_down"],
+                     plate=tags["plate"], all=", ".join(str(k) for k in tags.values()),
+                     nonmag=", ".join(str(k) for n, k in tags.items() if not n.startswith("magnet")),
+                     mu_m=model.mu_r_magnet, sigma=model.sigma, br=model.b_r, speed=speed,
+                     length=model.period)
+    (workdir / "case1.pro").write_text(pro)
+    t0 = time.perf_counter()
+    r = subprocess.run(["getdp", "case1.pro", "-msh", "case1.msh", "-solve", "R", "-pos", "Po",
+                        "-v", "1"], cwd=workdir, capture_output=True, text=True, timeout=600)
+    dt = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise RuntimeError(f"getdp failed: {r.stdout[-2000:]} {r.stderr[-2000:]}")
+    fx = float((workdir / "fx.txt").read_text().split()[-1])
+    loss = float((workdir / "loss.txt").read_text().split()[-1])
+    return -fx, loss, dt
+
+
+def main() -> None:
+    warnings.simplefilter("ignore")
+    if shutil.which("getdp") is None:
+        print("getdp not found on PATH: install it (Debian: apt-get install getdp)")
+        return
+    model = PlateUnderMagnets()
+    vp = model.peak_speed()
+    speeds = [0.1 * vp, vp, 10 * vp]
+    h = 0.0005
+    t0 = time.perf_counter()
+    pr1 = model.problem(h_x=h, h_plate=h, element="P1")
+    t_asm = time.perf_counter() - t0
+    print(f"case 1, P1 on the same mesh: {pr1.mesh.n_elements} triangles, "
+          f"{pr1.n_dofs} unknowns; dihw assembly {t_asm:.3f} s (once)")
+    print(f"{'speed_m_per_s':>14} {'exact_N_per_m':>14} {'dihw_N_per_m':>13} {'err':>9} "
+          f"{'dihw_s':>7} {'getdp_N_per_m':>14} {'err':>9} {'getdp_s':>8} {'dihw-getdp':>10}")
+    with tempfile.TemporaryDirectory() as tmp:
+        wd = Path(tmp)
+        tags = write_msh(pr1.mesh, wd / "case1.msh")
+        for v in speeds:
+            exact = model.exact(v)[0]
+            t0 = time.perf_counter()
+            s = pr1.solve(v)
+            t_ours = time.perf_counter() - t0
+            ours = -s.force_lorentz[0]
+            g_drag, _, t_g = run_getdp(wd, model, tags, v)
+            print(f"{v:14.4g} {exact:14.6g} {ours:13.6g} {ours / exact - 1:9.2e} {t_ours:7.3f} "
+                  f"{g_drag:14.6g} {g_drag / exact - 1:9.2e} {t_g:8.3f} "
+                  f"{ours / g_drag - 1:10.2e}")
+
+
+if __name__ == "__main__":
+    main()
