@@ -1,8 +1,8 @@
 """Benchmark: one assembly + one factorisation per speed vs re-assembling at every speed.
 
-Model: TEAM 30a three-phase induction motor (P2, time-harmonic with rotation),
-element sizes scaled to give about 20 000 unknowns; a 41-speed torque-speed
-curve 0..1200 rad/s. Also the DC strip model of verification case 1. Prints
+Model: TEAM 30a three-phase induction motor (time-harmonic with rotation),
+P1 and P2, element sizes scaled to give about 20 000 unknowns each; a 41-speed
+torque-speed curve 0..1200 rad/s. Also the DC strip model of verification case 1. Prints
 DOFs, assembly time, solve time per speed, the 41-speed curve time (target
 < 15 s on the 2-core machine) and the ratio against rebuilding the problem at
 every speed, both measured in this run.
@@ -26,8 +26,9 @@ from dihw.fem.team30 import FREQ, team30_problem
 
 
 def bench(label: str, build, speeds, omega: float, n_baseline: int) -> None:
+    pr0 = build()  # mesh generation is not part of either timing
     t0 = time.perf_counter()
-    pr = build()
+    pr = pr0.reassembled()
     t_asm = time.perf_counter() - t0
     t0 = time.perf_counter()
     sweep = pr.sweep(speeds, omega=omega)
@@ -35,8 +36,8 @@ def bench(label: str, build, speeds, omega: float, n_baseline: int) -> None:
     per = np.array([s.solve_time for s in sweep.solutions])
     t0 = time.perf_counter()
     base = []
-    for v in speeds[:n_baseline]:
-        base.append(build().solve(float(v), omega=omega))
+    for v in speeds[:n_baseline]:  # same mesh, everything else rebuilt per speed
+        base.append(pr.reassembled().solve(float(v), omega=omega))
     t_base = (time.perf_counter() - t0) * len(speeds) / n_baseline
     same = max(abs(a.loss - b.loss) / b.loss for a, b in zip(base, sweep.solutions, strict=False))
     print(f"== {label}")
@@ -58,6 +59,8 @@ def main(quick: bool = False) -> None:
     n = 11 if quick else 41
     nb = 3 if quick else n
     omega = 2 * np.pi * FREQ
+    bench("TEAM 30a induction motor, P1, time-harmonic + rotation",
+          lambda: team30_problem(scale=0.62, element="P1"), np.linspace(0, 1200, n), omega, nb)
     bench("TEAM 30a induction motor, P2, time-harmonic + rotation",
           lambda: team30_problem(scale=1.25), np.linspace(0, 1200, n), omega, nb)
     m = PlateUnderMagnets()

@@ -132,6 +132,12 @@ class Problem:
         from skfem import Basis, ElementTriP1, ElementTriP2, FacetBasis
 
         t0 = time.perf_counter()
+        self._inputs = dict(mesh=mesh, materials=materials, element=element, motion=motion,
+                            boundaries=None if boundaries is None else list(boundaries),
+                            antiperiodic=antiperiodic, stress_bands=tuple(stress_bands),
+                            body=None if body is None else tuple(body), supg=supg)
+        boundaries = self._inputs["boundaries"]
+        stress_bands = self._inputs["stress_bands"]
         if element not in ("P1", "P2"):
             raise InputError("element", element, "must be 'P1' or 'P2'")
         for name in mesh.region_names:
@@ -238,6 +244,10 @@ class Problem:
             else:
                 js[sel] = complex(m.current_density)
         return js
+
+    def reassembled(self) -> Problem:
+        """A new problem from the same inputs (same mesh), assembled from scratch."""
+        return Problem(**self._inputs)
 
     @property
     def n_dofs(self) -> int:
