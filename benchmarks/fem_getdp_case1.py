@@ -122,7 +122,8 @@ def run_getdp(workdir: Path, model: PlateUnderMagnets, tags: dict, speed: float)
     groups = "\n".join(f"  R_{n} = Region[{{{k}}}];" for n, k in tags.items())
     pro = PRO.format(groups=groups, mag_up=tags["magnet_up"], mag_down=tags["magnet_down"],
                      plate=tags["plate"], all=", ".join(str(k) for k in tags.values()),
-                     nonmag=", ".join(str(k) for n, k in tags.items() if not n.startswith("magnet")),
+                     nonmag=", ".join(str(k) for n, k in tags.items()
+                                      if not n.startswith("magnet")),
                      mu_m=model.mu_r_magnet, sigma=model.sigma, br=model.b_r, speed=speed,
                      length=model.period)
     (workdir / "case1.pro").write_text(pro)

@@ -198,3 +198,50 @@ def test_sweep_table_has_units():
     df = sw.to_pandas()
     assert list(sw.speeds) == [1.0, 2.0] and "drag_N_per_m" in df and sw.all_balanced
     assert np.all(np.diff(sw.drag) > 0)
+
+
+def test_skin_depth_value_and_limits():
+    from dihw.fem import skin_depth
+
+    # aluminium 3.72e7 S/m at 60 Hz: 1/sqrt(pi f mu0 sigma) = 10.65 mm
+    assert skin_depth(3.72e7, 2 * np.pi * 60) == pytest.approx(0.010653, rel=1e-4)
+    assert skin_depth(3.72e7, 0.0) == np.inf
+    with pytest.raises(InputError, match="sigma = -1"):
+        skin_depth(-1, 1.0)
+
+
+def test_circular_layout_rejects_gaps_and_overlaps():
+    from dihw.fem import CircularLayout, Ring, Sector
+
+    with pytest.raises(InputError, match="rings overlap or leave a gap"):
+        CircularLayout((Ring("a", 0, 0.01, 0.001), Ring("b", 0.012, 0.02, 0.001)))
+    with pytest.raises(InputError, match="overlaps sector 'c0'"):
+        CircularLayout((Ring("a", 0, 0.02, 0.001),),
+                       (Sector("c0", 0.01, 0.02, 0.0, 1.0), Sector("c1", 0.01, 0.02, 0.5, 1.0)))
+    with pytest.raises(InputError, match="first ring must start at r = 0"):
+        CircularLayout((Ring("a", 0.01, 0.02, 0.001),))
+
+
+def test_circular_mesh_regions_and_area():
+    from dihw.fem import CircularLayout, Ring, Sector
+
+    lay = CircularLayout((Ring("core", 0, 0.01, 0.001), Ring("ring", 0.01, 0.02, 0.001)),
+                         (Sector("coil", 0.012, 0.018, 0.0, np.pi / 4),))
+    m = lay.mesh()
+    area = np.abs(m.signed_areas())
+    coil = area[m.mask("coil")].sum()
+    assert coil == pytest.approx(np.pi / 8 * (0.018 ** 2 - 0.012 ** 2), rel=2e-3)
+    assert area.sum() == pytest.approx(np.pi * 0.02 ** 2, rel=2e-3)
+    assert m.boundaries["outer"].shape[1] > 50
+
+
+def test_speed_without_motion_and_antiperiodic_without_period():
+    mesh = _tiny_strip().mesh(h=0.005)
+    pr = Problem(mesh, _tiny_materials())
+    with pytest.raises(InputError, match=r"speed = 3\.0: the problem has no moving region"):
+        pr.solve(3.0)
+    from dihw.fem import CircularLayout, Ring
+
+    cm = CircularLayout((Ring("a", 0, 0.01, 0.002),)).mesh()
+    with pytest.raises(InputError, match="antiperiodic = True"):
+        Problem(cm, {"a": AIR}, antiperiodic=True)

@@ -48,7 +48,7 @@ Verification: :mod:`dihw.fem.verification` (``dihw fem verify``).
 
 from dihw.fem.boundary import Dirichlet, OpenCircle, Rotation, StressBand, Translation
 from dihw.fem.circular import CircularLayout, Ring, Sector
-from dihw.fem.materials import MU0, FieldMaterial
+from dihw.fem.materials import MU0, FieldMaterial, skin_depth
 from dihw.fem.mesh import RegionMesh
 from dihw.fem.problem import CoarseMeshWarning, Problem
 from dihw.fem.results import EnergyBalanceWarning, FieldSolution, Sweep
@@ -73,4 +73,5 @@ __all__ = [
     "StressBand",
     "Sweep",
     "Translation",
+    "skin_depth",
 ]

@@ -8,10 +8,25 @@ from dataclasses import dataclass
 
 from dihw.errors import InputError
 
-__all__ = ["MU0", "FieldMaterial"]
+__all__ = ["MU0", "FieldMaterial", "skin_depth"]
 
 MU0 = 4e-7 * math.pi
 """Permeability of free space, H/m (the classical value; the 2019 SI value differs by 5e-10)."""
+
+
+def skin_depth(sigma: float, omega: float, mu_r: float = 1.0) -> float:
+    """Skin depth sqrt(2 / (omega mu0 mu_r sigma)) in m (inf when omega or sigma is 0).
+
+    For a conductor moving at speed v past a field of wavelength lambda use the
+    slip angular frequency omega = 2 pi v / lambda. Element sizes of about a
+    third of the skin depth across a conductor keep forces within ~0.1 % (P2).
+    """
+    for name, val in (("sigma", sigma), ("omega", omega), ("mu_r", mu_r)):
+        if not (math.isfinite(val) and val >= 0):
+            raise InputError(name, val, "must be finite and >= 0")
+    if omega == 0 or sigma == 0 or mu_r == 0:
+        return math.inf
+    return math.sqrt(2.0 / (abs(omega) * MU0 * mu_r * sigma))
 
 
 @dataclass(frozen=True)

@@ -138,6 +138,8 @@ class Problem:
                             body=None if body is None else tuple(body), supg=supg)
         boundaries = self._inputs["boundaries"]
         stress_bands = self._inputs["stress_bands"]
+        if antiperiodic and mesh.periodic_x is None:
+            raise InputError("antiperiodic", True, "the mesh is not periodic in x")
         if element not in ("P1", "P2"):
             raise InputError("element", element, "must be 'P1' or 'P2'")
         for name in mesh.region_names:
@@ -307,6 +309,8 @@ class Problem:
                               "(add Dirichlet('bottom'), ... or an OpenCircle)")
         if not (np.isfinite(speed) and np.isfinite(omega)):
             raise InputError("speed", (speed, omega), "speed and omega must be finite")
+        if speed != 0 and self.motion is None:
+            raise InputError("speed", speed, "the problem has no moving region (motion=None)")
         t0 = time.perf_counter()
         S, rhs, pe_max, n_supg = self.system(speed, omega)
         if n_supg:
