@@ -245,3 +245,32 @@ def test_speed_without_motion_and_antiperiodic_without_period():
     cm = CircularLayout((Ring("a", 0, 0.01, 0.002),)).mesh()
     with pytest.raises(InputError, match="antiperiodic = True"):
         Problem(cm, {"a": AIR}, antiperiodic=True)
+
+
+def test_curve_convergence_carries_error_estimate():
+    from dihw.fem.convergence import curve_convergence
+
+    m = PlateUnderMagnets()
+    speeds = [5.0, 20.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EnergyBalanceWarning)
+        cc = curve_convergence(lambda r: m.problem(0.001, 0.001, "P1", refine=r), speeds,
+                               refinements=(1, 2, 4))
+    exact = np.array([m.exact(v)[0] for v in speeds])
+    true_err = np.abs(cc.values - exact)
+    # same order of magnitude as the true error (pre-asymptotic at 5 m/s: 3x)
+    assert np.all(cc.error_estimate > 0.25 * true_err)
+    assert np.all(cc.error_estimate < 4 * true_err)
+    assert np.all(cc.error_estimate / exact < 2e-3)
+    with pytest.raises(InputError, match="refinements"):
+        curve_convergence(lambda r: None, speeds, refinements=(1, 2, 3))
+
+
+def test_magnet_row_alternates():
+    from dihw.fem import magnet_row
+
+    rects, mats = magnet_row("m", 3, 0.02, 0.015, 0.0, 0.01, b_r=1.0)
+    assert [r.name for r in rects] == ["m0", "m1", "m2"]
+    assert [mats[f"m{i}"].remanence[1] for i in range(3)] == [1.0, -1.0, 1.0]
+    with pytest.raises(InputError, match="width"):
+        magnet_row("m", 2, 0.02, 0.03, 0.0, 0.01, b_r=1.0)

@@ -14,26 +14,21 @@ stress force on air bands around the body, torque, eddy loss and the energy
 balance F·v = loss (flagged with an ``EnergyBalanceWarning`` beyond 1 %).
 
 Example: drag per unit depth of a disc section (unrolled at the magnets' mean
-radius) moving between two rows of alternating magnets::
+radius) moving between two rows of alternating magnets, opposite poles facing::
 
     >>> import numpy as np
     >>> from dihw.fem import (FieldMaterial, PeriodicStrip, Problem, Rect,
-    ...                       StressBand, Translation)
-    >>> L, n, t, g, hm = 0.24, 4, 0.005, 0.002, 0.01   # period 2 pi r_mean, magnets, m
-    >>> pitch = L / n
-    >>> rects = [Rect("disc", 0, L, 0, t), Rect("gap_lo", 0, L, -g, 0),
-    ...          Rect("gap_hi", 0, L, t, t + g)]
-    >>> mats = {"air": FieldMaterial.air(), "gap_lo": FieldMaterial.air(),
-    ...         "gap_hi": FieldMaterial.air(), "disc": FieldMaterial.conductor(3.5e7)}
-    >>> for i in range(n):  # magnets above and below, opposite poles facing
-    ...     x0, s = i * pitch, (-1) ** i
-    ...     rects += [Rect(f"top{i}", x0, x0 + 0.02, t + g, t + g + hm),
-    ...               Rect(f"bot{i}", x0, x0 + 0.02, -g - hm, -g)]
-    ...     mats[f"top{i}"] = FieldMaterial.magnet(0, 1.2 * s)
-    ...     mats[f"bot{i}"] = FieldMaterial.magnet(0, 1.2 * s)
-    >>> strip = PeriodicStrip(L, -0.1, 0.1, tuple(rects))
-    >>> mesh = strip.mesh(h=0.005, sizes={"disc": 0.001, "gap_lo": 0.001,
-    ...                   "gap_hi": 0.001}, h_x=0.002)
+    ...                       StressBand, Translation, magnet_row)
+    >>> L, n, t, g, hm = 0.24, 4, 0.005, 0.002, 0.01   # 2 pi r_mean, magnets, m
+    >>> air = FieldMaterial.air()
+    >>> top, m_top = magnet_row("top", n, L / n, 0.02, t + g, hm, b_r=1.2)
+    >>> bot, m_bot = magnet_row("bot", n, L / n, 0.02, -g - hm, hm, b_r=1.2)
+    >>> rects = (Rect("disc", 0, L, 0, t), Rect("gap_lo", 0, L, -g, 0),
+    ...          Rect("gap_hi", 0, L, t, t + g), *top, *bot)
+    >>> mats = {"air": air, "gap_lo": air, "gap_hi": air,
+    ...         "disc": FieldMaterial.conductor(3.5e7), **m_top, **m_bot}
+    >>> mesh = PeriodicStrip(L, -0.1, 0.1, rects).mesh(
+    ...     h=0.005, sizes={"disc": 0.001, "gap_lo": 0.001, "gap_hi": 0.001}, h_x=0.002)
     >>> problem = Problem(mesh, mats, element="P2", motion=Translation(("disc",)),
     ...                   stress_bands=[StressBand(("gap_hi",), t, t + g),
     ...                                 StressBand(("gap_lo",), 0, -g)])
@@ -41,6 +36,10 @@ radius) moving between two rows of alternating magnets::
     >>> bool(sweep.all_balanced), bool(np.all(sweep.drag > 0))
     (True, True)
 
+Box size rule: keep about one field wavelength (2 L / n here) of air between
+the magnets and the A_z = 0 box ends (exp(-2 pi) < 0.2 % of the field there).
+Mesh size: about a third of the skin depth (:func:`skin_depth`, slip
+frequency 2 pi v / wavelength) across the conductor and a quarter of the gap.
 ``sweep.drag`` is the drag in N/m of depth (multiply by the radial extent of the
 magnets), ``sweep.loss`` the eddy loss in W/m, ``sweep.to_pandas()`` a table.
 Verification: :mod:`dihw.fem.verification` (``dihw fem verify``).
@@ -52,7 +51,7 @@ from dihw.fem.materials import MU0, FieldMaterial, skin_depth
 from dihw.fem.mesh import RegionMesh
 from dihw.fem.problem import CoarseMeshWarning, Problem
 from dihw.fem.results import EnergyBalanceWarning, FieldSolution, Sweep
-from dihw.fem.strip import PeriodicStrip, Rect
+from dihw.fem.strip import PeriodicStrip, Rect, magnet_row
 
 __all__ = [
     "MU0",
@@ -73,5 +72,6 @@ __all__ = [
     "StressBand",
     "Sweep",
     "Translation",
+    "magnet_row",
     "skin_depth",
 ]

@@ -9,7 +9,8 @@ import numpy as np
 
 from dihw.errors import InputError
 
-__all__ = ["ConvergenceStudy", "mesh_convergence", "richardson"]
+__all__ = ["ConvergenceStudy", "CurveConvergence", "curve_convergence", "mesh_convergence",
+           "richardson"]
 
 
 @dataclass(frozen=True)
@@ -90,3 +91,53 @@ def mesh_convergence(solve: Callable[[float], float], h0: float, levels: int = 3
     ext, _, observed = richardson(vals, ratio, order)
     return ConvergenceStudy(sizes=sizes, values=vals, observed_order=observed,
                             extrapolated=ext, error_estimate=abs(vals[-1] - ext))
+
+
+@dataclass(frozen=True)
+class CurveConvergence:
+    """A speed curve on refined meshes with a per-speed discretisation error estimate.
+
+    Attributes
+    ----------
+    speeds : ndarray
+        m/s or rad/s.
+    levels : ndarray, shape (n_levels, n_speeds)
+        The quantity on each refinement level, coarse to fine.
+    values : ndarray
+        Finest-level values (what a user would report).
+    extrapolated : ndarray
+        Richardson extrapolation per speed.
+    error_estimate : ndarray
+        |values - extrapolated| per speed (same units as the quantity).
+    """
+
+    speeds: np.ndarray
+    levels: np.ndarray
+    values: np.ndarray
+    extrapolated: np.ndarray
+    error_estimate: np.ndarray
+
+
+def curve_convergence(build: Callable[[float], object], speeds, refinements=(1.0, 2.0, 4.0),
+                      quantity: str = "drag", omega: float = 0.0,
+                      order: float = 2.0) -> CurveConvergence:
+    """Sweep ``speeds`` on meshes refined by the factors ``refinements``.
+
+    ``build(refine)`` returns a :class:`~dihw.fem.Problem` whose element sizes are
+    divided by ``refine``; each level costs one assembly plus one solve per speed.
+    ``quantity`` is a :class:`~dihw.fem.results.Sweep` attribute ("drag",
+    "braking_torque", "loss"). The refinement ratio must be constant.
+    """
+    ref = np.asarray(refinements, dtype=float)
+    if ref.size < 2 or np.any(np.diff(ref) <= 0):
+        raise InputError("refinements", list(refinements), "need >= 2 increasing factors")
+    ratios = ref[1:] / ref[:-1]
+    if not np.allclose(ratios, ratios[0]):
+        raise InputError("refinements", list(refinements), "ratio between levels must be constant")
+    sp = np.atleast_1d(np.asarray(speeds, dtype=float))
+    lv = np.array([getattr(build(float(r)).sweep(sp, omega=omega), quantity) for r in ref])
+    ext = np.empty(sp.size)
+    for j in range(sp.size):
+        ext[j] = richardson(lv[:, j], float(ratios[0]), order)[0]
+    return CurveConvergence(speeds=sp, levels=lv, values=lv[-1], extrapolated=ext,
+                            error_estimate=np.abs(lv[-1] - ext))

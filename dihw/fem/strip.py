@@ -20,7 +20,7 @@ import numpy as np
 from dihw.errors import InputError
 from dihw.fem.mesh import RegionMesh
 
-__all__ = ["PeriodicStrip", "Rect"]
+__all__ = ["PeriodicStrip", "Rect", "magnet_row"]
 
 
 @dataclass(frozen=True)
@@ -186,3 +186,27 @@ class PeriodicStrip:
         return RegionMesh(points=pts, triangles=tri, region_index=region, region_names=names,
                           boundaries={"bottom": bottom, "top": top},
                           periodic_x=float(self.length))
+
+
+def magnet_row(prefix: str, count: int, pitch: float, width: float, y0: float, height: float,
+               b_r: float, x_start: float = 0.0, alternate: bool = True, mu_r: float = 1.05):
+    """A row of y-magnetised magnets: (rects, materials) to add to a strip.
+
+    Magnet i is ``{prefix}{i}``, x in [x_start + i pitch, ... + width], y in
+    [y0, y0 + height] (m), remanence (0, b_r (-1)^i) T when ``alternate`` (else all
+    +b_r; give a negative b_r for -y). Materials are :class:`FieldMaterial` magnets.
+    """
+    from dihw.fem.materials import FieldMaterial
+
+    if count < 1:
+        raise InputError("count", count, "need at least one magnet")
+    if not 0 < width <= pitch:
+        raise InputError("width", width, f"must be in (0, pitch = {pitch}] m")
+    rects, mats = [], {}
+    for i in range(count):
+        name = f"{prefix}{i}"
+        x0 = x_start + i * pitch
+        rects.append(Rect(name, x0, x0 + width, y0, y0 + height))
+        sign = (-1) ** i if alternate else 1
+        mats[name] = FieldMaterial.magnet(0.0, sign * b_r, mu_r=mu_r, name=name)
+    return tuple(rects), mats
