@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from dihw.cli import main
 
 
@@ -30,3 +32,15 @@ def test_verify_unknown_case(capsys):
 def test_verify_list(capsys):
     assert main(["fem", "verify", "--list"]) == 0
     assert "team30a" in capsys.readouterr().out.split()
+
+
+@pytest.mark.slow
+def test_verify_all_cases_json(capsys):
+    assert main(["fem", "verify", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {d["case"] for d in data} == {"plate", "plate_back_iron", "thin_sheet", "cylinder",
+                                        "velocity_vs_harmonic", "team30a"}
+    for d in data:
+        assert d["passed"], d["case"]
+        for p in d["points"]:
+            assert p["rel_error"] <= p["tolerance"]

@@ -116,6 +116,8 @@ def thin_sheet(fractions: Iterable[float] = (0.1, 0.3, 1.0, 3.0, 10.0),
         s = pr.solve(f * w)
         pts.append(CasePoint(f * w, "drag_N_per_m vs thin-sheet law", s.drag,
                              float(reitz_drag(f * w, f_i, sigma, d)), 0.01 if f <= 1 else 0.025))
+        pts.append(CasePoint(f * w, "drag_N_per_m vs exact layered (same d)", s.drag,
+                             m.exact(f * w)[0], 0.01))
     grid = w * np.array([0.8, 0.9, 1.0, 1.1, 1.25])
     dr = np.array([pr.solve(v).drag for v in grid])
     i = int(np.clip(np.argmax(dr), 1, grid.size - 2))
