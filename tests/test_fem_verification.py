@@ -57,15 +57,14 @@ def test_case3_rotating_cylinder_bessel():
 
 
 def test_case4_velocity_form_equals_time_harmonic_form():
-    r = _run(v.velocity_vs_harmonic)
+    r = _run(v.velocity_vs_harmonic)  # tolerance 1e-6 on every point
     _check(r)
-    low = [p for p in r.points if p.speed == 1.0]
-    assert max(p.rel_error for p in low) < 2e-6
+    assert all(p.tolerance == 1e-6 for p in r.points)
 
 
 def test_case4_difference_is_discretisation_and_shrinks():
-    coarse = _run(v.velocity_vs_harmonic, speeds=(10.0,), h_x=0.002, h_plate=0.0005)
-    fine = _run(v.velocity_vs_harmonic, speeds=(10.0,), h_x=0.001, h_plate=0.00025)
+    coarse = _run(v.velocity_vs_harmonic, speeds=(50.0,), h_x=0.002, h_plate=0.0005)
+    fine = _run(v.velocity_vs_harmonic, speeds=(50.0,), h_x=0.001, h_plate=0.00025)
     assert fine.max_rel_error < coarse.max_rel_error / 4
 
 

@@ -170,14 +170,15 @@ def rotating_cylinder(products: Iterable[float] = (0.063, 0.63, 2.0, 6.3, 20.0, 
                       "exact Bessel solution", "rad/s", tuple(pts))
 
 
-def velocity_vs_harmonic(speeds: Iterable[float] = (1.0, 10.0, 50.0), h_x: float = 0.001,
-                         h_plate: float = 0.00025) -> CaseResult:
+def velocity_vs_harmonic(speeds: Iterable[float] = (1.0, 10.0, 50.0), h_x: float = 0.0005,
+                         h_plate: float = 0.000125, tolerance: float = 1e-6) -> CaseResult:
     """Case 4: velocity form (DC cosine current sheet, plate at -v) vs time-harmonic form.
 
     Time-harmonic: stationary plate under J0 exp(j(omega t - k x)), omega = k v.
-    Both are the same physics; on the same P2 mesh they differ by the
-    discretisation difference between the motion operator and j k times the mass
-    operator, so the stated tolerance is 1e-5 (1e-6 is reached at low speed).
+    Both are the same physics; on the same P2 mesh they differ only by the
+    discretisation difference between the motion operator C and j k times the
+    mass operator (it falls like h^4), which is below 1e-6 on the default mesh
+    (80 P2 cells per wavelength along x, 40 across the plate).
     """
     from dihw.fem.boundary import StressBand, Translation
     from dihw.fem.materials import FieldMaterial
@@ -202,9 +203,11 @@ def velocity_vs_harmonic(speeds: Iterable[float] = (1.0, 10.0, 50.0), h_x: float
     pts = []
     for v in speeds:
         sv, sh = pv.solve(-v), pt.solve(0.0, omega=k * v)
-        pts += [CasePoint(v, "force_x_N_per_m", sv.force_lorentz[0], sh.force_lorentz[0], 1e-5),
-                CasePoint(v, "force_y_N_per_m", sv.force_lorentz[1], sh.force_lorentz[1], 1e-5),
-                CasePoint(v, "loss_W_per_m", sv.loss, sh.loss, 1e-5)]
+        pts += [CasePoint(v, "force_x_N_per_m", sv.force_lorentz[0], sh.force_lorentz[0],
+                          tolerance),
+                CasePoint(v, "force_y_N_per_m", sv.force_lorentz[1], sh.force_lorentz[1],
+                          tolerance),
+                CasePoint(v, "loss_W_per_m", sv.loss, sh.loss, tolerance)]
     return CaseResult("velocity_vs_harmonic", "velocity form vs time-harmonic form "
                       "(omega = k v), same mesh", "m/s", tuple(pts))
 
