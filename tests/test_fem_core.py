@@ -274,3 +274,17 @@ def test_magnet_row_alternates():
     assert [mats[f"m{i}"].remanence[1] for i in range(3)] == [1.0, -1.0, 1.0]
     with pytest.raises(InputError, match="width"):
         magnet_row("m", 2, 0.02, 0.03, 0.0, 0.01, b_r=1.0)
+
+
+def test_public_parameters_are_documented():
+    import inspect
+
+    missing = []
+    for name in dihw.fem.__all__:
+        obj = getattr(dihw.fem, name)
+        if not callable(obj) or (isinstance(obj, type) and issubclass(obj, Warning)):
+            continue
+        doc = obj.__doc__ or ""
+        missing += [f"{name}.{p}" for p in inspect.signature(obj).parameters
+                    if p != "self" and p not in doc]
+    assert not missing

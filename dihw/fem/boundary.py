@@ -27,6 +27,7 @@ class OpenCircle:
     applied uniform field (T). Exact when the reaction field outside the circle
     is a pure 2-pole field (a conductor in a uniform field, a 2-pole machine);
     for n-pole fields the error of harmonic n falls like (r_source/R)^(2n).
+    ``applied_field`` is (B_x, B_y) in T (complex phasors allowed), 0 for none.
     """
 
     boundary: str
@@ -40,7 +41,7 @@ class OpenCircle:
 
 @dataclass(frozen=True)
 class Translation:
-    """Regions moving along unit vector ``direction``; speed (m/s) is given per solve."""
+    """``regions`` moving along unit vector ``direction``; speed (m/s) is given per solve."""
 
     regions: tuple[str, ...]
     direction: tuple[float, float] = (1.0, 0.0)

@@ -37,7 +37,8 @@ class Ring:
 
 @dataclass(frozen=True)
 class Sector:
-    """Ring sector of region ``name``: radii (m), centre angle and span (rad), inside a ring."""
+    """Ring sector of region ``name``: radii ``r_in``..``r_out`` (m), centre ``angle`` and
+    ``span`` (rad); it must lie inside one ring."""
 
     name: str
     r_in: float

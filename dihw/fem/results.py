@@ -57,6 +57,10 @@ class FieldSolution:
         Factorisation + solve time, s.
     potential : ndarray
         A_z at all DOFs, Wb/m (complex phasor for AC).
+    direction : tuple of float
+        Unit direction of translation (for ``drag``).
+    rotating : bool
+        True for a rotating body (speed in rad/s).
     """
 
     speed: float
@@ -95,7 +99,13 @@ class FieldSolution:
 
 @dataclass(frozen=True, eq=False)
 class Sweep:
-    """Solutions at several speeds (from :meth:`Problem.sweep`)."""
+    """Solutions at several speeds (from :meth:`Problem.sweep`).
+
+    Attributes
+    ----------
+    solutions : tuple of FieldSolution
+        One per speed, in the order solved.
+    """
 
     solutions: tuple[FieldSolution, ...]
 
