@@ -192,8 +192,8 @@ def magnet_row(prefix: str, count: int, pitch: float, width: float, y0: float, h
                b_r: float, x_start: float = 0.0, alternate: bool = True, mu_r: float = 1.05):
     """A row of ``count`` y-magnetised magnets: (rects, materials) to add to a strip.
 
-    Recoil permeability ``mu_r``. Magnet i is ``{prefix}{i}``, x in [x_start + i pitch, ... + width], y in
-    [y0, y0 + height] (m), remanence (0, b_r (-1)^i) T when ``alternate`` (else all
+    Recoil permeability ``mu_r``. Magnet i is ``{prefix}{i}``, x in
+    [x_start + i pitch, ... + width], y in [y0, y0 + height] (m), remanence (0, b_r (-1)^i) T when ``alternate`` (else all
     +b_r; give a negative b_r for -y). Materials are :class:`FieldMaterial` magnets.
     """
     from dihw.fem.materials import FieldMaterial
