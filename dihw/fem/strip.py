@@ -193,8 +193,9 @@ def magnet_row(prefix: str, count: int, pitch: float, width: float, y0: float, h
     """A row of ``count`` y-magnetised magnets: (rects, materials) to add to a strip.
 
     Recoil permeability ``mu_r``. Magnet i is ``{prefix}{i}``, x in
-    [x_start + i pitch, ... + width], y in [y0, y0 + height] (m), remanence (0, b_r (-1)^i) T when ``alternate`` (else all
-    +b_r; give a negative b_r for -y). Materials are :class:`FieldMaterial` magnets.
+    [x_start + i pitch, ... + width], y in [y0, y0 + height] (m), remanence
+    (0, b_r (-1)^i) T when ``alternate`` (else all +b_r; give a negative b_r for
+    -y). Materials are :class:`FieldMaterial` magnets.
     """
     from dihw.fem.materials import FieldMaterial
 
