@@ -39,3 +39,19 @@ def test_export_bad_suffix(tmp_path, solved):
 def test_plot_png(tmp_path, solved):
     p = plot_field(*solved, tmp_path / "field.png")
     assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_save_sweep_csv_and_png(tmp_path):
+    import pandas as pd
+
+    from dihw.fem.export import save_sweep
+
+    pr = PlateUnderMagnets().problem(h_x=0.002, h_plate=0.001)
+    sw = pr.sweep([1.0, 5.0, 10.0])
+    csv, png = save_sweep(sw, tmp_path / "drag.csv", title="case 1")
+    df = pd.read_csv(csv)
+    assert list(df.columns[:2]) == ["speed_m_per_s", "drag_N_per_m"]
+    assert np.allclose(df["drag_N_per_m"], sw.drag)
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    with pytest.raises(InputError, match="csv"):
+        save_sweep(sw, tmp_path / "drag.txt")

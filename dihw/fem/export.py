@@ -10,7 +10,7 @@ from dihw.errors import InputError
 from dihw.fem.postprocess import field_at_quadrature
 from dihw.io.atomic import atomic_path
 
-__all__ = ["export_field", "plot_field"]
+__all__ = ["export_field", "plot_field", "save_sweep"]
 
 _FORMATS = {".vtu": "vtu", ".vtk": "vtk", ".xdmf": "xdmf"}
 
@@ -91,3 +91,48 @@ def plot_field(problem, solution, path, n_lines: int = 30) -> Path:
         fig.savefig(tmp, dpi=120, format="png")
     plt.close(fig)
     return path
+
+
+def save_sweep(sweep, path, title: str = "") -> tuple[Path, Path]:
+    """Write a speed sweep as CSV (units in the headers) and a PNG plot next to it.
+
+    Returns (csv path, png path). The speed column is ``speed_m_per_s`` for
+    translation and ``speed_rad_per_s`` for rotation.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    if path.suffix.lower() != ".csv":
+        raise InputError("path", str(path), "must end in .csv")
+    if not sweep.solutions:
+        raise InputError("sweep", sweep, "has no solutions")
+    rotating = sweep.solutions[0].rotating
+    df = sweep.to_pandas().rename(
+        columns={"speed": "speed_rad_per_s" if rotating else "speed_m_per_s"})
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, index=False)
+    png = path.with_suffix(".png")
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    x = df.iloc[:, 0].to_numpy()
+    if rotating:
+        ax.plot(x, df["braking_torque_N_m_per_m"], "o-")
+        ax.set_xlabel("speed (rad/s)")
+        ax.set_ylabel("braking torque (N·m/m)")
+    else:
+        ax.plot(x, df["drag_N_per_m"], "o-")
+        ax.set_xlabel("speed (m/s)")
+        ax.set_ylabel("drag (N/m)")
+    bad = ~df["energy_balance_ok"].to_numpy()
+    if bad.any():
+        y = df["braking_torque_N_m_per_m" if rotating else "drag_N_per_m"].to_numpy()
+        ax.plot(x[bad], y[bad], "rx", ms=10, label="energy balance > 1 % off")
+        ax.legend()
+    ax.grid(True)
+    ax.set_title(title)
+    with atomic_path(png) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    plt.close(fig)
+    return path, png
