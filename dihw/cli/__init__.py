@@ -25,9 +25,10 @@ def cli() -> None:
 
 
 def _register() -> None:
-    from dihw.cli import flywheel, rig, vehicle
+    from dihw.cli import fem, flywheel, rig, vehicle
 
     cli.add_command(flywheel.group)
+    cli.add_command(fem.group)
     cli.add_command(rig.group)
     cli.add_command(vehicle.group)
 
