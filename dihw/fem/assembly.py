@@ -70,8 +70,38 @@ def assemble_operators(basis, coeff: dict, motion, h: np.ndarray, degree: int,
                        robin_basis=None, robin_data=None) -> Operators:
     """Assemble K, M, C, f and SUPG element data on ``basis`` (scikit-fem).
 
-    ``coeff`` holds per-element arrays nu, sigma, moving (bool), brx, bry and the source
-    current density js (complex) at the quadrature points, shape (n_elements, n_q).
+    Parameters
+    ----------
+    basis : skfem.CellBasis
+        P1 or P2 basis on the triangle mesh (coordinates in m).
+    coeff : dict
+        Per-element arrays, shape (n_elements,): ``nu`` reluctivity (m/H), ``sigma``
+        conductivity (S/m), ``moving`` (bool, element belongs to a moving region),
+        ``brx``, ``bry`` remanent flux density (T); ``js`` source current density
+        (A/m^2, complex allowed) at the quadrature points, shape (n_elements, n_q);
+        and ``nu0`` = 1/mu0 (m/H), read only when ``robin_basis`` is given.
+    motion : Translation or Rotation or None
+        Motion of the moving regions; its ``velocity(x, y)`` is the velocity per unit
+        speed (dimensionless for translation, m/s per rad/s for rotation). None: no
+        motion, so C and the SUPG data are empty.
+    h : ndarray, shape (n_elements,)
+        Element size (longest edge), m; sets the SUPG length scale h / degree.
+    degree : int
+        Polynomial degree of ``basis`` (1 or 2); with 2 the consistent P2 diffusion
+        part of the SUPG residual is added.
+    robin_basis : skfem.FacetBasis, optional
+        Facet basis on the open circular boundary (:class:`~dihw.fem.boundary.OpenCircle`);
+        None for no far-field (Robin) term.
+    robin_data : tuple, optional
+        ``(radius, bx, by)``: radius of the open circle (m) and the applied uniform
+        field components B_x, B_y (T, complex phasors allowed). Used only with
+        ``robin_basis``.
+
+    Returns
+    -------
+    Operators
+        Full-space (unreduced) K, M, C, f, the per-element SUPG data and the Robin
+        matrix / load (None without ``robin_basis``).
     """
     from skfem import BilinearForm, LinearForm
     from skfem.helpers import dot, grad

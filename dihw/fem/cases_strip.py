@@ -164,6 +164,20 @@ def thin_sheet_image_force(m: PlateUnderMagnets, n_harmonics: int = 2000) -> flo
 
     F_I = P sum_n B_n^2 / mu0 with B_n = (b_n/2) exp(-k_n g)(1 - exp(-k_n h_m)) the
     field harmonic of the magnets alone at the sheet (free space).
+
+    Parameters
+    ----------
+    m : PlateUnderMagnets
+        The geometry (pole pitch, gap, sheet thickness ``d``, magnet height, B_r);
+        the field is taken at mid-thickness of the sheet, a distance gap + d/2 (m)
+        from the magnets.
+    n_harmonics : int
+        Number of spatial harmonics n = 1 .. n_harmonics summed.
+
+    Returns
+    -------
+    float
+        F_I, N/m (force per unit depth over one period P = 2 x pole pitch).
     """
     P, tau, br = m.period, m.pole_pitch, m.b_r
     bh = square_wave_harmonics(P, [(0, tau / 2, br), (tau / 2, 1.5 * tau, -br),
@@ -177,7 +191,25 @@ def thin_sheet_image_force(m: PlateUnderMagnets, n_harmonics: int = 2000) -> flo
 
 
 def reitz_drag(speed, f_image: float, sigma: float, d: float):
-    """Thin-sheet drag F_I v w / (v^2 + w^2), w = 2 / (mu0 sigma d); N/m."""
+    """Thin-sheet drag F_I v w / (v^2 + w^2), w = 2 / (mu0 sigma d); N/m.
+
+    Parameters
+    ----------
+    speed : float or array_like
+        Sheet speed v, m/s.
+    f_image : float
+        High-speed image force F_I per unit depth, N/m (see
+        :func:`thin_sheet_image_force`).
+    sigma : float
+        Sheet conductivity, S/m.
+    d : float
+        Sheet thickness, m.
+
+    Returns
+    -------
+    ndarray
+        Drag per unit depth, N/m, same shape as ``speed`` (same sign as ``speed``).
+    """
     v = np.asarray(speed, dtype=float)
     w = 2 / (MU0 * sigma * d)
     return f_image * v * w / (v ** 2 + w ** 2)

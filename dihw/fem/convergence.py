@@ -127,6 +127,29 @@ def curve_convergence(build: Callable[[float], object], speeds, refinements=(1.0
     divided by ``refine``; each level costs one assembly plus one solve per speed.
     ``quantity`` is a :class:`~dihw.fem.results.Sweep` attribute ("drag",
     "braking_torque", "loss"). The refinement ratio must be constant.
+
+    Parameters
+    ----------
+    build : callable
+        ``build(refine) -> Problem`` with every element size divided by ``refine``.
+    speeds : float or array_like
+        Conductor speeds, m/s (translation) or rad/s (rotation).
+    refinements : sequence of float
+        At least two increasing refinement factors with a constant ratio between
+        levels, e.g. (1, 2, 4).
+    quantity : str
+        Name of the :class:`~dihw.fem.results.Sweep` attribute to study; its unit
+        is that attribute's (drag N/m, braking torque N·m/m, loss W/m).
+    omega : float
+        Source angular frequency, rad/s (0 for DC sources), passed to every sweep.
+    order : float
+        Formal convergence order used for the Richardson extrapolation at a speed
+        where it cannot be observed (two levels, or non-monotone convergence).
+
+    Returns
+    -------
+    CurveConvergence
+        Values on every level, finest values, extrapolation and error estimate per speed.
     """
     ref = np.asarray(refinements, dtype=float)
     if ref.size < 2 or np.any(np.diff(ref) <= 0):

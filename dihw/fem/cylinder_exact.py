@@ -24,7 +24,26 @@ __all__ = ["cylinder_braking_torque", "cylinder_low_speed_torque"]
 
 
 def cylinder_braking_torque(omega_mech, radius: float, sigma: float, b0: float) -> np.ndarray:
-    """Braking torque per unit length (N·m/m) at angular speeds ``omega_mech`` (rad/s)."""
+    """Braking torque per unit length (N·m/m) at angular speeds ``omega_mech`` (rad/s).
+
+    Parameters
+    ----------
+    omega_mech : float or array_like
+        Mechanical angular speed of the cylinder, rad/s.
+    radius : float
+        Cylinder radius a, m.
+    sigma : float
+        Cylinder conductivity, S/m (mu_r = 1).
+    b0 : float
+        Applied uniform transverse flux density B0 (steady, along x), T.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Magnitude of the braking torque per unit length, N·m/m, signed like
+        ``omega_mech`` (the torque on the cylinder is its negative); 0 at rest.
+        A scalar input gives a length-1 array.
+    """
     om = np.atleast_1d(np.asarray(omega_mech, dtype=float))
     out = np.zeros_like(om)
     for i, w in enumerate(om):
@@ -41,5 +60,22 @@ def cylinder_braking_torque(omega_mech, radius: float, sigma: float, b0: float) 
 
 
 def cylinder_low_speed_torque(omega_mech, radius: float, sigma: float, b0: float):
-    """Low-speed limit (pi/4) sigma Omega B0^2 a^4 of the braking torque, N·m/m."""
+    """Low-speed limit (pi/4) sigma Omega B0^2 a^4 of the braking torque, N·m/m.
+
+    Parameters
+    ----------
+    omega_mech : float or array_like
+        Mechanical angular speed Omega, rad/s.
+    radius : float
+        Cylinder radius a, m.
+    sigma : float
+        Cylinder conductivity, S/m.
+    b0 : float
+        Applied uniform transverse flux density B0, T.
+
+    Returns
+    -------
+    ndarray
+        Braking torque per unit length, N·m/m, same shape and sign as ``omega_mech``.
+    """
     return np.pi / 4 * sigma * np.asarray(omega_mech, dtype=float) * b0 ** 2 * radius ** 4

@@ -48,7 +48,34 @@ class DofMap:
 
 def build_dofmap(doflocs: np.ndarray, fixed: np.ndarray, fixed_values: np.ndarray,
                  period: float | None, antiperiodic: bool) -> DofMap:
-    """Build the reduction for DOF locations ``doflocs`` (2, n) in m."""
+    """Build the reduction for DOF locations ``doflocs`` (2, n) in m.
+
+    Parameters
+    ----------
+    doflocs : ndarray, shape (2, n)
+        (x, y) location of every full DOF, m.
+    fixed : ndarray of int
+        Indices (full numbering) of the Dirichlet DOFs.
+    fixed_values : ndarray
+        A_z on the ``fixed`` DOFs, Wb/m (real or complex), same length as ``fixed``.
+    period : float or None
+        Strip period along x, m: DOFs on the right edge (x = min x + period) are
+        tied to their partners on the left edge (min x). None: no ties.
+    antiperiodic : bool
+        Tie sign -1 (A_z(x + period) = -A_z(x)) if True, +1 if False; ignored when
+        ``period`` is None.
+
+    Returns
+    -------
+    DofMap
+        The tie matrix and all fixed DOFs with their values (slaves of fixed masters,
+        e.g. corners, are fixed too; those not in ``fixed`` get 0).
+
+    Raises
+    ------
+    InputError
+        If the left and right edge DOFs do not match in number or in y.
+    """
     n = doflocs.shape[1]
     red = np.full(n, -2, dtype=np.int64)
     sign = np.ones(n)

@@ -37,6 +37,27 @@ def export_field(problem, solution, path) -> Path:
 
     Format from the suffix: ``.vtu``, ``.vtk`` or ``.xdmf`` (XML-inline, no HDF5 file).
     Complex phasors export their real and imaginary parts. Units in the field names.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem that was solved (mesh, materials, motion).
+    solution : FieldSolution
+        A solution of ``problem``: its potential (A_z, Wb/m), speed (m/s or rad/s)
+        and omega (rad/s) are used.
+    path : str or pathlib.Path
+        Output file; the suffix selects the format. Written atomically.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``. Point data: A_z (Wb/m); cell data: B (T; RMS for AC), B_x, B_y (T),
+        J_z (A/m^2), loss density (W/m^3) and region index.
+
+    Raises
+    ------
+    InputError
+        If the suffix is not one of the supported formats.
     """
     import meshio
 
@@ -64,7 +85,24 @@ def export_field(problem, solution, path) -> Path:
 
 
 def plot_field(problem, solution, path, n_lines: int = 30) -> Path:
-    """PNG of |B| (colour, T) with flux lines (contours of A_z) and region outlines."""
+    """PNG of |B| (colour, T) with flux lines (contours of A_z) and region outlines.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem that was solved.
+    solution : FieldSolution
+        A solution of ``problem`` (A_z in Wb/m, speed m/s or rad/s, omega rad/s).
+    path : str or pathlib.Path
+        PNG file to write (atomically); axes are in mm.
+    n_lines : int
+        Number of A_z contour levels drawn as flux lines.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -98,6 +136,21 @@ def save_sweep(sweep, path, title: str = "") -> tuple[Path, Path]:
 
     Returns (csv path, png path). The speed column is ``speed_m_per_s`` for
     translation and ``speed_rad_per_s`` for rotation.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        A non-empty speed sweep (:meth:`Problem.sweep`).
+    path : str or pathlib.Path
+        CSV file to write; must end in ``.csv``. The PNG goes next to it with the
+        suffix ``.png``.
+    title : str
+        Plot title.
+
+    Returns
+    -------
+    tuple of pathlib.Path
+        (csv path, png path).
     """
     import matplotlib
 

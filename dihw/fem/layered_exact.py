@@ -87,6 +87,34 @@ def layered_solution(layers: list[Layer], period: float, target: int, omega: flo
 
     Layers are listed bottom to top; A = 0 below the first and above the last.
     ``omega`` (rad/s) applies to complex current sources (travelling waves).
+
+    Parameters
+    ----------
+    layers : list of Layer
+        The layers, bottom to top (thicknesses m, sigma S/m, speeds m/s, sources).
+    period : float
+        Period of the profile along x, m; harmonic n has wavenumber k_n = 2 pi n / period.
+    target : int
+        Index in ``layers`` of the layer whose force and loss are returned.
+    omega : float
+        Angular frequency of the sources, rad/s.
+    n_harmonics : int
+        Maximum number of harmonics n = 1 .. n_harmonics summed.
+    tol : float
+        Relative truncation tolerance: the sum stops (after at least 9 harmonics)
+        once each of the last four harmonics contributes |dF_x| + |dF_y| below
+        ``tol`` times |F_x| + |F_y| of the running sum.
+
+    Returns
+    -------
+    LayeredResult
+        x-averaged force per unit area (N/m^2; F_x along x, F_y along +y), loss per
+        unit area (W/m^2) on the target layer, and the number of harmonics used.
+
+    Raises
+    ------
+    InputError
+        If ``target`` is not a valid layer index.
     """
     nl = len(layers)
     if not 0 <= target < nl:

@@ -51,7 +51,25 @@ class FieldAtQuadrature:
 
 
 def field_at_quadrature(problem, a, speed: float = 0.0, omega: float = 0.0):
-    """Fields at quadrature points for post-processing and plotting."""
+    """Fields at quadrature points for post-processing and plotting.
+
+    Parameters
+    ----------
+    problem : Problem
+        The assembled problem.
+    a : ndarray
+        Full DOF vector of A_z, Wb/m (complex phasors for AC).
+    speed : float
+        Conductor speed, m/s (translation) or rad/s (rotation); sets the motional
+        eddy current.
+    omega : float
+        Source angular frequency, rad/s (0 for DC).
+
+    Returns
+    -------
+    FieldAtQuadrature
+        A_z (Wb/m), B (T) and J (A/m^2) at every quadrature point.
+    """
     return FieldAtQuadrature(problem, a, speed, omega)
 
 
@@ -60,7 +78,31 @@ def _center(problem):
 
 
 def evaluate(problem, a: np.ndarray, speed: float, omega: float, info: dict) -> FieldSolution:
-    """Post-process a solution into a :class:`FieldSolution` (warns if unbalanced)."""
+    """Post-process a solution into a :class:`FieldSolution` (warns if unbalanced).
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem that was solved.
+    a : ndarray
+        Full DOF vector of A_z, Wb/m (complex phasors for AC).
+    speed : float
+        Conductor speed the solution was computed at, m/s (translation) or rad/s
+        (rotation).
+    omega : float
+        Source angular frequency, rad/s (0 for DC).
+    info : dict
+        Solver data from :meth:`Problem.solve_potential`: ``max_peclet`` (element
+        Peclet number, dimensionless), ``n_supg_elements`` (int) and ``solve_time``
+        (s), copied into the result.
+
+    Returns
+    -------
+    FieldSolution
+        Forces (N/m), torques (N·m/m), loss (W/m) and the energy-balance check; an
+        :class:`~dihw.fem.results.EnergyBalanceWarning` is issued when the balance is
+        off by more than the tolerance.
+    """
     q = FieldAtQuadrature(problem, a, speed, omega)
     cx, cy = _center(problem)
     xr, yr = q.x - cx, q.y - cy

@@ -42,7 +42,23 @@ J_RMS = 3.1e6
 
 
 def team30_problem(scale: float = 1.0, element: str = "P2", r_outer: float = 0.1) -> Problem:
-    """The TEAM 30a three-phase model; ``scale`` multiplies all element sizes."""
+    """The TEAM 30a three-phase model; ``scale`` multiplies all element sizes.
+
+    Parameters
+    ----------
+    scale : float
+        Factor on every element size (> 1 coarser, < 1 finer).
+    element : str
+        "P1" or "P2".
+    r_outer : float
+        Radius of the outer open (far-field) circle, m; must exceed the stator
+        outer radius 0.057 m.
+
+    Returns
+    -------
+    Problem
+        The assembled problem, rotor rotating about the origin.
+    """
     rings = (Ring("rotor_steel", 0, R1, 0.002), Ring("aluminium", R1, R2, 0.0012),
              Ring("gap", R2, R3, 0.0005), Ring("slots", R3, R4, 0.002),
              Ring("stator", R4, R5, 0.0015), Ring("outside", R5, r_outer, 0.006))
@@ -66,7 +82,22 @@ def team30_problem(scale: float = 1.0, element: str = "P2", r_outer: float = 0.1
 
 
 def team30_case(speeds=tuple(TEAM30_REFERENCE), scale: float = 1.0):
-    """Torque (2 %) and rotor loss (3 %) against the TEAM 30a reference table."""
+    """Torque (2 %) and rotor loss (3 %) against the TEAM 30a reference table.
+
+    Parameters
+    ----------
+    speeds : iterable of float
+        Rotor speeds, rad/s; each must be one of the tabulated speeds in
+        :data:`TEAM30_REFERENCE` (0 to 1200 rad/s in steps of 200). Sources at 60 Hz.
+    scale : float
+        Factor on every element size of :func:`team30_problem`.
+
+    Returns
+    -------
+    CaseResult
+        Maxwell-stress torque (N·m/m) and rotor loss (W/m) per speed against the
+        reference, tolerances 2 % and 3 %.
+    """
     from dihw.fem.verification import CasePoint, CaseResult
 
     pr = team30_problem(scale)

@@ -229,7 +229,26 @@ CASES: dict[str, Callable[[], CaseResult]] = {
 
 
 def run_cases(names: Iterable[str] | None = None) -> list[CaseResult]:
-    """Run the named ladder cases (all when None); warnings are kept in the results."""
+    """Run the named ladder cases (all when None).
+
+    Warnings raised inside a case (energy balance, coarse mesh) are suppressed and
+    not recorded; each returned point carries computed value, reference and tolerance.
+
+    Parameters
+    ----------
+    names : iterable of str or None
+        Keys of :data:`CASES` to run, in this order; None runs all of them.
+
+    Returns
+    -------
+    list of CaseResult
+        One result per case name.
+
+    Raises
+    ------
+    InputError
+        If a name is not in :data:`CASES` (checked before any case runs).
+    """
     names = list(CASES) if names is None else list(names)
     for n in names:
         if n not in CASES:
