@@ -1,0 +1,80 @@
+"""Every assumption a design relies on, in words, with the values used."""
+
+from __future__ import annotations
+
+import math
+
+from dihw.eddy import design as d
+from dihw.eddy.design import EddyDesign
+from dihw.eddy.layout import build_layout
+
+__all__ = ["MODEL_ASSUMPTIONS", "list_assumptions"]
+
+#: Assumptions of the field and current-flow models, true for every design.
+MODEL_ASSUMPTIONS = (
+    "low magnetic Reynolds number: eddy currents do not alter the field (valid below the "
+    "torque peak; the 2-D section model is needed for the peak and the fall beyond it)",
+    "eddy currents flow in the disc plane (thin disc) and the flux density is its "
+    "thickness average; the through-thickness circulation a like-pole pair drives is ignored",
+    "flux density uniform over each footprint (its footprint mean from the charged-face "
+    "model) and zero outside: fringing flux beyond the footprint edge is ignored",
+    "magnets uniformly magnetised with recoil permeability 1 in the field model (the "
+    "table's recoil permeability is reported, not used)",
+    "coil cores are isolated rods (spheroid demagnetising factor), linear up to the "
+    "saturation flux density, then capped; winding thickness and core eddy currents ignored",
+    "back iron and pole pieces are infinite planes of their permeability (first image only)",
+    "disc conductivity at 20 °C from dihw/data/materials.toml",
+)
+
+
+def _mm(x: float) -> str:
+    return f"{1e3 * x:.4g} mm"
+
+
+def list_assumptions(design: EddyDesign) -> list[str]:
+    """Every assumption made for ``design``: defaults filled in and model simplifications.
+
+    Returns
+    -------
+    list of str
+        One sentence each; the design-specific ones first.
+    """
+    layout = build_layout(design)
+    out: list[str] = []
+    m = design.magnets
+    if m is not None:
+        res = layout.resolved["magnets"]
+        fs = m.footprint
+        if fs.shape == "arc":
+            if fs.r_outer is None:
+                out.append(f"magnets.footprint.r_outer defaulted to d_o/2 − "
+                           f"{_mm(d.DEFAULT_RIM_CLEARANCE)} = {_mm(res['r_outer'])}")
+            if fs.r_inner is None:
+                out.append(f"magnets.footprint.r_inner defaulted to r_outer − "
+                           f"{_mm(d.DEFAULT_RADIAL_EXTENT)} = {_mm(res['r_inner'])}")
+            if fs.span is None:
+                out.append(f"magnets.footprint.span defaulted to "
+                           f"{math.degrees(d.DEFAULT_SPAN):.4g}°")
+        else:
+            if fs.radius is None:
+                out.append(f"magnets.footprint.radius defaulted to {_mm(res['radius'])}")
+            if fs.centre_radius is None:
+                out.append(f"magnets.footprint.centre_radius defaulted to "
+                           f"{_mm(res['centre_radius'])} (edge 2 mm inside the rim)")
+        out.append(f"magnet remanence {res['remanence_T']:.4g} T ('{m.material}' at "
+                   f"{m.temperature:g} °C)")
+        if m.segments > 1:
+            out.append(f"{m.segments} magnet segments spaced evenly, 360/{m.segments}° apart")
+        if m.back_iron is not None:
+            out.append(f"back iron assumed unsaturated (thickness {_mm(m.back_iron.thickness)} "
+                       "is not checked against the flux it carries)")
+    c = design.coils
+    if c is not None:
+        res = layout.resolved["coils"]
+        out.append(f"coil equivalent remanence {res['equivalent_remanence_T']:.4g} T from "
+                   f"{design.ampere_turns:g} A-turns on a {_mm(c.core_length)} '{c.core}' core")
+        if c.placement == "beside":
+            offset = math.degrees(res["beside_offset_rad"])
+            out.append(f"coils beside the magnets: offset {offset:.4g}° (edge to edge 1 mm)")
+    out += list(layout.notes)
+    return out + list(MODEL_ASSUMPTIONS)

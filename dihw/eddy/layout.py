@@ -1,0 +1,233 @@
+"""From a design to its disc-plane layout: footprints, pole faces and flux densities.
+
+Resolves every default dimension, places the segments, checks that footprints
+lie on the disc and do not overlap, and evaluates the mean axial flux density
+over each footprint with the charged-face model of :mod:`dihw.eddy.field`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dihw.eddy import design as d
+from dihw.eddy.field import (
+    ChargedFace,
+    coil_equivalent_remanence,
+    footprint_mean_bz,
+    pole_faces,
+    thickness_mean_bz,
+)
+from dihw.eddy.footprint import (
+    CircleFootprint,
+    Footprint,
+    RingFootprint,
+    SectorFootprint,
+    segment_angles,
+)
+from dihw.eddy.materials import get_core_material, get_magnet_material
+from dihw.errors import InputError
+from dihw.flywheel.disc import AnnularDisc
+
+__all__ = ["Layout", "Region", "build_layout", "resolve_footprint"]
+
+_SIDES = {
+    "opposite": (("lower", 1), ("upper", 1)),
+    "like": (("lower", 1), ("upper", -1)),
+    "one_sided": (("lower", 1),),
+    "two_opposite": (("lower", 1), ("upper", 1)),
+    "two_like": (("lower", 1), ("upper", -1)),
+    "one_pole_piece": (("lower", 1),),
+    "one_single": (("lower", 1),),
+}
+
+
+@dataclass(frozen=True)
+class Region:
+    """A footprint on the disc with the mean thickness-averaged axial flux density ``bz`` (T)."""
+
+    footprint: Footprint
+    bz: float
+    label: str
+
+
+@dataclass(frozen=True)
+class Layout:
+    """The disc, its footprint regions, all pole faces, and the resolved dimensions."""
+
+    disc: AnnularDisc
+    regions: tuple[Region, ...]
+    faces: tuple[ChargedFace, ...]
+    resolved: dict = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+
+
+def _half_angle(fp: Footprint) -> float:
+    if isinstance(fp, SectorFootprint):
+        return 0.5 * fp.span
+    if isinstance(fp, CircleFootprint):
+        return math.asin(min(1.0, fp.radius / fp.centre))
+    return math.pi
+
+
+def resolve_footprint(spec: d.FootprintSpec, disc: AnnularDisc, part: str,
+                      resolved: dict) -> tuple[str, dict]:
+    """Fill the footprint's unpublished dimensions with defaults; record them in ``resolved``."""
+    r_o = 0.5 * disc.d_o
+    where = f"{part}.footprint"
+    out: dict = {"shape": spec.shape, "start_angle": spec.start_angle}
+    if spec.shape == "arc":
+        for key in ("radius", "centre_radius"):
+            if getattr(spec, key) is not None:
+                raise InputError(f"{where}.{key}", getattr(spec, key), "is for shape = 'circle'")
+        out["r_outer"] = spec.r_outer if spec.r_outer is not None else r_o - d.DEFAULT_RIM_CLEARANCE
+        out["r_inner"] = (spec.r_inner if spec.r_inner is not None
+                          else out["r_outer"] - d.DEFAULT_RADIAL_EXTENT)
+        out["span"] = spec.span if spec.span is not None else d.DEFAULT_SPAN
+        if not out["r_inner"] < out["r_outer"]:
+            raise InputError(f"{where}.r_inner", out["r_inner"],
+                             f"must be smaller than r_outer = {out['r_outer']!r} m")
+        if not 0 < out["span"] <= 2 * math.pi:
+            raise InputError(f"{where}.span", out["span"], "must lie in (0, 2π] rad")
+        lo, hi, lo_key, hi_key = out["r_inner"], out["r_outer"], "r_inner", "r_outer"
+    else:
+        for key in ("r_inner", "r_outer", "span"):
+            if getattr(spec, key) is not None:
+                raise InputError(f"{where}.{key}", getattr(spec, key), "is for shape = 'arc'")
+        out["radius"] = spec.radius if spec.radius is not None else 0.5 * d.DEFAULT_RADIAL_EXTENT
+        if not out["radius"] > 0:
+            raise InputError(f"{where}.radius", out["radius"], "must be > 0 m")
+        out["centre_radius"] = (spec.centre_radius if spec.centre_radius is not None
+                                else r_o - d.DEFAULT_RIM_CLEARANCE - out["radius"])
+        lo = out["centre_radius"] - out["radius"]
+        hi = out["centre_radius"] + out["radius"]
+        lo_key = hi_key = "centre_radius"
+    if lo < 0.5 * disc.d_i:
+        raise InputError(f"{where}.{lo_key}", out[lo_key],
+                         f"footprint reaches r = {lo:.4g} m, inside the bore "
+                         f"(d_i/2 = {0.5 * disc.d_i:.4g} m): it must lie on the disc")
+    if hi > r_o:
+        raise InputError(f"{where}.{hi_key}", out[hi_key],
+                         f"footprint reaches r = {hi:.4g} m, beyond the outer rim "
+                         f"(d_o/2 = {r_o:.4g} m): it must lie on the disc")
+    resolved[part] = out
+    return spec.shape, out
+
+
+def _footprints(shape: str, dims: dict, segments: int, coverage: str, offset: float,
+                part: str) -> list[Footprint]:
+    if coverage == "ring":
+        if segments != 1:
+            raise InputError(f"{part}.segments", segments, "a complete ring has one segment")
+        if shape == "arc":
+            return [RingFootprint(dims["r_inner"], dims["r_outer"])]
+        return [RingFootprint(dims["centre_radius"] - dims["radius"],
+                              dims["centre_radius"] + dims["radius"])]
+    angles = segment_angles(segments, dims["start_angle"] + offset)
+    if shape == "arc":
+        if segments * dims["span"] > 2 * math.pi * (1 + 1e-12):
+            raise InputError(f"{part}.segments", segments,
+                             f"{segments} segments of span {math.degrees(dims['span']):.4g}° "
+                             "overlap each other (more than 360°)")
+        return [SectorFootprint(dims["r_inner"], dims["r_outer"], dims["span"], float(a))
+                for a in angles]
+    if segments > 1 and 2 * dims["centre_radius"] * math.sin(math.pi / segments) < (
+            2 * dims["radius"]):
+        raise InputError(f"{part}.segments", segments,
+                         f"{segments} circular footprints of radius {dims['radius']:.4g} m "
+                         "overlap each other")
+    return [CircleFootprint(dims["radius"], dims["centre_radius"], float(a)) for a in angles]
+
+
+def _overlap(a: Footprint, b: Footprint) -> bool:
+    x, y, _ = a.quadrature(12)
+    return bool(np.any(b.contains(x, y)))
+
+
+def build_layout(design: d.EddyDesign, quadrature: int = 16) -> Layout:
+    """Footprint regions with their flux density, all pole faces and resolved dimensions.
+
+    Raises
+    ------
+    InputError
+        A footprint off the disc, overlapping segments or sets, an unknown material.
+    """
+    disc = d.build_disc(design.flywheel)
+    t = disc.t
+    resolved: dict = {}
+    notes: list[str] = []
+    faces: list[ChargedFace] = []
+    by_side: dict[str, list[Footprint]] = {"lower": [], "upper": []}
+    regions: list[tuple[Footprint, str]] = []
+    m = design.magnets
+    magnet_fps: list[Footprint] = []
+    if m is not None:
+        mat = get_magnet_material(m.material)
+        br = mat.remanence_at(m.temperature)
+        shape, dims = resolve_footprint(m.footprint, disc, "magnets", resolved)
+        magnet_fps = _footprints(shape, dims, m.segments, m.coverage, 0.0, "magnets")
+        k = 0.0
+        if m.back_iron is not None:
+            mu = m.back_iron.relative_permeability
+            k = (mu - 1.0) / (mu + 1.0)
+        for fp in magnet_fps:
+            for side, pol in _SIDES[m.configuration]:
+                faces += pole_faces(fp, side, pol, br, m.height, m.gap, t, back_iron_k=k)
+                by_side[side].append(fp)
+            regions.append((fp, "magnet"))
+        resolved["magnets"]["remanence_T"] = br
+    c = design.coils
+    if c is not None:
+        core = get_core_material(c.core)
+        if c.placement == "across":
+            if m.configuration != "one_sided" or c.configuration != "one_single":
+                raise InputError("coils.placement", c.placement,
+                                 "'across' puts one coil (configuration = 'one_single') "
+                                 "opposite one-sided magnets (magnets.configuration = "
+                                 "'one_sided')")
+            coil_fps, sides = magnet_fps, (("upper", 1),)
+            resolved["coils"] = {"footprint": "the magnets' footprint, across the disc"}
+        else:
+            shape, dims = resolve_footprint(c.footprint, disc, "coils", resolved)
+            offset = 0.0
+            if c.placement == "beside":
+                probe = _footprints(shape, dims, 1, "partial", 0.0, "coils")[0]
+                offset = (_half_angle(magnet_fps[0]) + _half_angle(probe)
+                          + 0.001 / probe.centre_radius)
+                resolved["coils"]["beside_offset_rad"] = offset
+            coil_fps = _footprints(shape, dims, c.segments, "partial", offset, "coils")
+            sides = _SIDES[c.configuration]
+        area = coil_fps[0].area
+        b_eq, saturated = coil_equivalent_remanence(design.ampere_turns, c.core_length, area,
+                                                    core.relative_permeability,
+                                                    core.saturation_flux_density)
+        if saturated:
+            notes.append(f"coil core '{c.core}' saturated: equivalent remanence capped at "
+                         f"{core.saturation_flux_density} T")
+        resolved["coils"]["equivalent_remanence_T"] = b_eq
+        kp = 0.0
+        if c.configuration == "one_pole_piece":
+            mu = core.relative_permeability
+            kp = (mu - 1.0) / (mu + 1.0)
+        for fp in coil_fps:
+            for side, pol in sides:
+                for other in by_side[side]:
+                    if other is not fp and _overlap(fp, other):
+                        raise InputError("coils.footprint", c.footprint.shape,
+                                         f"a coil footprint overlaps a magnet on the {side} side")
+                faces += pole_faces(fp, side, pol, b_eq, c.core_length, c.gap, t,
+                                    pole_piece_k=kp)
+            if c.placement != "across":
+                regions.append((fp, "coil"))
+    out = []
+    for fp, label in regions:
+        own = [f for f in faces if f.footprint is fp]
+        rest = [f for f in faces if f.footprint is not fp]
+        bz = footprint_mean_bz(own, fp, t, quadrature)
+        if rest:  # fringe of the other segments: smooth there, a coarse rule is enough
+            xq, yq, wq = fp.quadrature(8)
+            bz += float(thickness_mean_bz(rest, xq, yq, t, panels=12) @ wq / wq.sum())
+        out.append(Region(fp, bz, label))
+    return Layout(disc, tuple(out), tuple(faces), resolved, tuple(notes))
