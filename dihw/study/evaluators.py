@@ -1,0 +1,57 @@
+"""Case evaluators: what computes one case's curve and rates, found by name or import path.
+
+An evaluator is three import paths ("package.module:attribute"): ``evaluate``
+(inputs, speeds, fit, options) -> {"rates": {...}, "curve": {...}}, ``validate``
+(design mapping) -> validated pydantic model, and ``schema`` (that model's class,
+used to check the parameters a study varies). Strings keep this package free
+of any one physics model: the FEM section model registers (or is named) the
+same way.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Any
+
+from dihw.errors import InputError
+
+__all__ = ["EVALUATORS", "Evaluator", "resolve", "resolve_evaluator"]
+
+
+@dataclass(frozen=True)
+class Evaluator:
+    """Import paths of a case evaluator's three parts."""
+
+    evaluate: str
+    validate: str
+    schema: str
+
+
+#: Registered evaluators. Add one by assigning ``EVALUATORS["name"] = Evaluator(...)``.
+EVALUATORS: dict[str, Evaluator] = {
+    "quasi3d": Evaluator("dihw.eddy.study_case:quasi3d_case", "dihw.eddy.design:parse_design",
+                         "dihw.eddy.design:EddyDesign"),
+}
+
+
+def resolve(path: str, field: str = "evaluator") -> Any:
+    """Import ``"package.module:attribute"`` and return the attribute."""
+    module, sep, attr = path.partition(":")
+    if not sep or not module or not attr:
+        raise InputError(field, path, "expected 'package.module:attribute'")
+    try:
+        return getattr(importlib.import_module(module), attr)
+    except (ImportError, AttributeError) as exc:
+        raise InputError(field, path, f"cannot be imported ({exc})") from None
+
+
+def resolve_evaluator(name: str) -> Evaluator:
+    """A registered evaluator by name, or one given as ``"module:function"`` (eddy schema)."""
+    if name in EVALUATORS:
+        return EVALUATORS[name]
+    if ":" in name:
+        base = EVALUATORS["quasi3d"]
+        return Evaluator(name, base.validate, base.schema)
+    raise InputError("study.evaluator", name,
+                     f"unknown; registered: {sorted(EVALUATORS)} (or give 'module:function')")

@@ -1,0 +1,158 @@
+"""Running a study: cases in a local process pool or on a Dask cluster, resumable.
+
+Finished cases are skipped (their hashes are in the store); each new result
+is committed as it arrives, in the parent process only, so there is a single
+writer. On Ctrl-C the pending cases are cancelled and the ones in flight are
+lost; nothing stored is touched. A tqdm bar shows cases done and time left.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import time
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from pathlib import Path
+
+from dihw.errors import InputError
+from dihw.io.atomic import write_text
+from dihw.study.cases import Case, expand_cases
+from dihw.study.evaluators import resolve, resolve_evaluator
+from dihw.study.spec import Study
+from dihw.study.store import CaseResult, ResultStore
+
+__all__ = ["StudyOutcome", "evaluate_case", "run_study", "write_summary_csv"]
+
+
+@dataclass(frozen=True)
+class StudyOutcome:
+    """What a run did: cases in the study, already stored, run now; the store's path."""
+
+    total: int
+    skipped: int
+    ran: int
+    store: Path
+    results: tuple[CaseResult, ...]
+
+
+def evaluate_case(case: Case, study_name: str) -> CaseResult:
+    """Evaluate one case with its evaluator (runs in a worker process)."""
+    fn = resolve(resolve_evaluator(case.evaluator).evaluate)
+    start = time.perf_counter()
+    out = fn(case.inputs, list(case.speeds), dict(case.fit), dict(case.options))
+    return CaseResult(case.hash, study_name, case.label, case.overrides, case.inputs,
+                      dict(out["rates"]), dict(out["curve"]), time.perf_counter() - start)
+
+
+def _serial(cases: list[Case], name: str) -> Iterator[CaseResult]:
+    for case in cases:
+        yield evaluate_case(case, name)
+
+
+def _pool(cases: list[Case], name: str, workers: int) -> Iterator[CaseResult]:
+    # spawn: workers must not inherit the parent's threads (tqdm, dask) or gmsh state
+    ctx = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    try:
+        pending = {pool.submit(evaluate_case, c, name) for c in cases}
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                yield fut.result()
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _dask(cases: list[Case], name: str, scheduler: str) -> Iterator[CaseResult]:
+    from distributed import Client, as_completed
+
+    with Client(scheduler, timeout="30s") as client:
+        futures = [client.submit(evaluate_case, c, name, key=f"case-{c.hash}", pure=False)
+                   for c in cases]
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        finally:
+            client.cancel(futures)
+
+
+def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None = None,
+              scheduler: str | None = None, progress: bool = True,
+              on_result: Callable[[CaseResult], None] | None = None) -> StudyOutcome:
+    """Run every case of ``study`` not yet in ``out_dir/results.sqlite``.
+
+    Parameters
+    ----------
+    study : Study
+        A loaded study (:func:`dihw.study.spec.load_study`).
+    out_dir : path
+        Output folder: ``results.sqlite`` and ``summary.csv``.
+    workers : int, optional
+        Local worker processes (default: the CPU count); 0 runs in this process.
+    scheduler : str, optional
+        Address of a Dask distributed scheduler; when given, ``workers`` is ignored.
+    progress : bool
+        Show a tqdm bar (cases done, time left).
+    on_result : callable, optional
+        Called with each result after it is committed.
+    """
+    from tqdm import tqdm
+
+    cases = expand_cases(study)
+    out_dir = Path(out_dir)
+    if workers is not None and workers < 0:
+        raise InputError("workers", workers, "must be ≥ 0")
+    with ResultStore(out_dir / "results.sqlite") as store:
+        done = store.finished()
+        todo = [c for c in cases if c.hash not in done]
+        skipped = len(cases) - len(todo)
+        if scheduler:
+            stream = _dask(todo, study.name, scheduler)
+        elif todo and (workers if workers is not None else os.cpu_count() or 1) > 0:
+            n = min(len(todo), workers if workers is not None else os.cpu_count() or 1)
+            stream = _pool(todo, study.name, n)
+        else:
+            stream = _serial(todo, study.name)
+        ran = 0
+        with tqdm(total=len(cases), initial=skipped, unit="case", disable=not progress,
+                  desc=study.name, dynamic_ncols=True) as bar:
+            try:
+                for result in stream:
+                    if store.add(result):
+                        ran += 1
+                    bar.update(1)
+                    if on_result is not None:
+                        on_result(result)
+            finally:
+                stream.close()  # cancels what is still queued (Ctrl-C, errors)
+        wanted = {c.hash for c in cases}
+        results = tuple(r for r in store.results() if r.hash in wanted)
+    write_summary_csv(out_dir / "summary.csv", results)
+    return StudyOutcome(len(cases), skipped, ran, out_dir / "results.sqlite", results)
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "" if math.isnan(v) else f"{v:.10g}"
+    if v is None:
+        return ""
+    text = str(v)
+    return f'"{text}"' if ("," in text or '"' in text) else text
+
+
+def write_summary_csv(path: str | os.PathLike[str], results: tuple[CaseResult, ...]) -> None:
+    """One row per case: hash, label and every rate (units are in the rate names)."""
+    keys: list[str] = []
+    for r in results:
+        keys += [k for k in r.rates if k not in keys]
+    lines = [",".join(["hash", "label", *keys, "elapsed_s"])]
+    for r in results:
+        row = [r.hash, _fmt(r.label), *(_fmt(r.rates.get(k)) for k in keys),
+               f"{r.elapsed_s:.4g}"]
+        lines.append(",".join(row))
+    write_text(path, "\n".join(lines) + "\n")
+
+
