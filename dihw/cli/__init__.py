@@ -25,9 +25,10 @@ def cli() -> None:
 
 
 def _register() -> None:
-    from dihw.cli import flywheel
+    from dihw.cli import eddy, flywheel
 
     cli.add_command(flywheel.group)
+    cli.add_command(eddy.group)
 
 
 _register()

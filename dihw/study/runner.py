@@ -29,7 +29,10 @@ __all__ = ["StudyOutcome", "evaluate_case", "run_study", "write_summary_csv"]
 
 @dataclass(frozen=True)
 class StudyOutcome:
-    """What a run did: cases in the study, already stored, run now; the store's path."""
+    """What a run did: cases in the study, already stored, run now; the store's path.
+
+    ``results`` holds the study's stored cases in case order (the base first).
+    """
 
     total: int
     skipped: int
@@ -128,8 +131,8 @@ def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None
                         on_result(result)
             finally:
                 stream.close()  # cancels what is still queued (Ctrl-C, errors)
-        wanted = {c.hash for c in cases}
-        results = tuple(r for r in store.results() if r.hash in wanted)
+        stored = {r.hash: r for r in store.results()}
+        results = tuple(stored[c.hash] for c in cases if c.hash in stored)
     write_summary_csv(out_dir / "summary.csv", results)
     return StudyOutcome(len(cases), skipped, ran, out_dir / "results.sqlite", results)
 
