@@ -67,7 +67,7 @@ def design_damping(design: EddyDesign, refine: float = 1.0, order: int = 2) -> D
     disc = layout.disc
     fps = tuple(r.footprint for r in layout.regions)
     bz = tuple(r.bz for r in layout.regions)
-    smallest = min(min(fp.r_max - fp.r_min, fp.area / fp.section_length) for fp in fps)
+    smallest = min(min(fp.r_max - fp.r_min, fp.section_length) for fp in fps)
     h_fp = smallest / (12.0 * refine)
     h_far = max(h_fp, 0.5 * (disc.d_o - disc.d_i) / (6.0 * refine))
     q = disc_plane_damping(0.5 * disc.d_i, 0.5 * disc.d_o, disc.t, disc.material.conductivity,

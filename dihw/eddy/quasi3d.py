@@ -153,8 +153,7 @@ def disc_plane_damping(r_inner: float, r_outer: float, thickness: float, conduct
     if not (conductivity > 0 and thickness > 0 and r_outer > r_inner >= 0):
         raise InputError("disc", (r_inner, r_outer, thickness, conductivity),
                          "needs 0 ≤ r_inner < r_outer, t > 0, σ > 0")
-    smallest = min(min(fp.r_max - fp.r_min, fp.area / max(fp.section_length, 1e-300))
-                   for fp in footprints)
+    smallest = min(min(fp.r_max - fp.r_min, fp.section_length) for fp in footprints)
     h_fp = h_footprint or smallest / 16.0
     h_far = h_far or max(h_fp, (r_outer - r_inner) / 8.0)
     mesh, region = mesh_disc(r_inner, r_outer, tuple(footprints), h_fp, h_far)
