@@ -76,7 +76,7 @@ def test_footprint_outside_the_disc(rp):
     with pytest.raises(InputError, match=r"r_inner = 0\.008.*inside the bore"):
         parse_design(with_(rp, magnets__footprint__r_inner="8 mm"))
     circle = {"shape": "circle", "radius": "20 mm", "centre_radius": "60 mm"}
-    with pytest.raises(InputError, match="centre_radius = 0.06.*beyond the outer rim"):
+    with pytest.raises(InputError, match=r"centre_radius = 0\.06.*beyond the outer rim"):
         parse_design(with_(rp, magnets__footprint=circle))
 
 

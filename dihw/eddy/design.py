@@ -177,7 +177,7 @@ def _check(design: EddyDesign) -> EddyDesign:
                              "give either ampere_turns or both turns and current")
         if c.placement != "alone" and design.magnets is None:
             raise InputError("coils.placement", c.placement, "needs a [magnets] table")
-    build_layout(design)  # footprints inside the disc, no overlaps, known materials
+    build_layout(design, fields=False)  # footprints on the disc, no overlaps, materials
     return design
 
 

@@ -100,7 +100,7 @@ def thickness_mean_bz(faces: list[ChargedFace], x: np.ndarray, y: np.ndarray,
     for face in faces:
         dist = min(abs(face.z - half), abs(face.z + half))
         size = face.footprint.r_max - face.footprint.r_min
-        n = panels or int(min(96, max(16, math.ceil(6.0 * size / dist))))
+        n = panels or int(min(64, max(12, math.ceil(3.0 * size / dist))))
         xs, ys, ws = face.footprint.quadrature(n)
         for chunk in range(0, x.size, 512):
             xc, yc = x[chunk:chunk + 512, None], y[chunk:chunk + 512, None]

@@ -146,8 +146,10 @@ def _overlap(a: Footprint, b: Footprint) -> bool:
     return bool(np.any(b.contains(x, y)))
 
 
-def build_layout(design: d.EddyDesign, quadrature: int = 16) -> Layout:
+def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True) -> Layout:
     """Footprint regions with their flux density, all pole faces and resolved dimensions.
+
+    ``fields=False`` only checks the geometry (flux densities are then NaN).
 
     Raises
     ------
@@ -223,6 +225,9 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16) -> Layout:
                 regions.append((fp, "coil"))
     out = []
     for fp, label in regions:
+        if not fields:
+            out.append(Region(fp, math.nan, label))
+            continue
         own = [f for f in faces if f.footprint is fp]
         rest = [f for f in faces if f.footprint is not fp]
         bz = footprint_mean_bz(own, fp, t, quadrature)

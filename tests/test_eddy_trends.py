@@ -1,0 +1,66 @@
+"""Physics trends of whole designs through the quasi-3-D low-speed model (rack-and-pinion base)."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from dihw.eddy import design_damping, parse_design
+from dihw.eddy.materials import get_magnet_material
+from dihw.io.toml_file import load_toml
+
+
+@pytest.fixture(scope="module")
+def base(repo_root):
+    return load_toml(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+
+
+@pytest.fixture(scope="module")
+def coil_base(repo_root):
+    return load_toml(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
+
+
+def c_rot(data: dict, part: str = "magnets", order: int = 1, **changes) -> float:
+    d = copy.deepcopy(data)
+    d[part].update(changes)
+    return design_damping(parse_design(d), refine=0.7, order=order).c_rot
+
+
+def test_damping_falls_monotonically_with_gap(base):
+    c = [c_rot(base, gap=f"{g} mm") for g in (2, 4, 6, 8, 10)]
+    assert np.all(np.diff(c) < 0)
+    assert c[-1] / c[0] < 0.35
+
+
+def test_damping_rises_with_height_and_segments(base):
+    h = [c_rot(base, height=f"{x} mm") for x in (5, 10, 15, 20)]
+    assert np.all(np.diff(h) > 0)
+    s = [c_rot(base, segments=n) for n in (1, 2, 4)]
+    assert np.all(np.diff(s) > 0)
+    assert 1.7 < s[1] / s[0] < 2.3  # two well-separated segments: about twice one
+
+
+def test_like_poles_and_complete_ring_give_a_small_fraction(base):
+    ref = c_rot(base)
+    assert c_rot(base, configuration="like") < 1e-6 * ref  # field odd through the disc
+    # axisymmetric field: no EMF loops (what remains is the polygonal ring outline)
+    assert c_rot(base, coverage="ring", order=2) < 1e-3 * ref
+    one = c_rot(base, configuration="one_sided")
+    assert 0.15 < one / ref < 0.5
+
+
+def test_smco_over_ndfeb_is_the_square_of_the_remanence_ratio(base):
+    ratio = c_rot(base, material="SmCo") / c_rot(base, material="NdFeB")
+    br = get_magnet_material("SmCo").remanence / get_magnet_material("NdFeB").remanence
+    assert ratio == pytest.approx(br**2, rel=1e-9)  # a linear field model: exactly
+
+
+def test_coil_damping_grows_as_current_squared_until_the_core_saturates(coil_base):
+    c = [c_rot(coil_base, "coils", current=f"{i} A") for i in (1, 2, 3, 4)]
+    assert np.array(c) / c[0] == pytest.approx([1, 4, 9, 16], rel=1e-9)
+    assert c_rot(coil_base, "coils", current="0 A") == 0.0
+    # ferrite saturates at 0.38 T: beyond it the damping stops growing as I²
+    f4, f8 = (c_rot(coil_base, "coils", current=f"{i} A", core="ferrite") for i in (4, 8))
+    assert f8 / f4 < 4.0 * 0.5
