@@ -104,7 +104,7 @@ def test_a_parameter_the_design_lacks_is_one_clear_error(tmp_path, repo_root):
 
 
 def test_ctrl_c_loses_nothing_stored_and_the_rerun_resumes(tmp_path, repo_root, reference):
-    study, ref = reference
+    _, ref = reference
     path = write_study(tmp_path, repo_root)
     seen = []
 

@@ -1,0 +1,54 @@
+"""``dihw eddy`` commands, driven through main(argv)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+
+from dihw.cli import main
+
+
+def test_assumptions_command(capsys, repo_root):
+    design = repo_root / "designs" / "eddy_ball_screw_base.toml"
+    assert main(["eddy", "assumptions", str(design)]) == 0
+    out = capsys.readouterr().out
+    assert "- magnet remanence 1.23 T" in out and "low magnetic Reynolds number" in out
+
+
+def test_quasi3d_command_json_and_table(capsys, repo_root):
+    design = str(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+    assert main(["eddy", "quasi3d", design, "--json", "--refine", "0.7"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["c_trans"] == pytest.approx(100.0**2 * data["c_rot"])
+    q = data["quasi3d"]
+    assert q["scale"] == pytest.approx(q["closure"] * q["geometry"], rel=1e-9)
+    assert 0 < q["closure"] < 1 and data["assumptions"]
+    assert main(["eddy", "quasi3d", design, "--order", "1", "--refine", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "c_rot (disc-plane, low speed)" in out and "N·m·s/rad" in out
+
+
+def test_bad_design_is_one_error_line(capsys, tmp_path, repo_root):
+    bad = tmp_path / "bad.toml"
+    text = (repo_root / "designs" / "eddy_rack_pinion_base.toml").read_text()
+    bad.write_text(text.replace('gap = "2 mm"', 'gap = "0 mm"'))
+    assert main(["eddy", "quasi3d", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: magnets.gap = 0.0")
+
+
+def test_study_command_runs_and_resumes(capsys, tmp_path, repo_root):
+    shutil.copy(repo_root / "designs" / "eddy_rack_pinion_base.toml", tmp_path / "base.toml")
+    study = tmp_path / "s.toml"
+    study.write_text('[study]\nname = "cli"\nbase = "base.toml"\n[options]\nrefine = 0.5\n'
+                     'order = 1\n[[variations]]\nparameter = "magnets.height"\n'
+                     'values = ["5 mm", "20 mm"]\n')
+    args = ["eddy", "study", str(study), "--out", str(tmp_path / "out"), "--workers", "0",
+            "--no-progress"]
+    assert main(args) == 0
+    assert "3 cases: 0 already stored, 3 run" in capsys.readouterr().out
+    assert main(args) == 0
+    assert "3 cases: 3 already stored, 0 run" in capsys.readouterr().out
+    assert (tmp_path / "out" / "summary.csv").is_file()
