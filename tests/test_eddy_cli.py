@@ -51,4 +51,8 @@ def test_study_command_runs_and_resumes(capsys, tmp_path, repo_root):
     assert "3 cases: 0 already stored, 3 run" in capsys.readouterr().out
     assert main(args) == 0
     assert "3 cases: 3 already stored, 0 run" in capsys.readouterr().out
-    assert (tmp_path / "out" / "summary.csv").is_file()
+    rows = (tmp_path / "out" / "summary.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    ratio = [float(r.split(",")[header.index("c_rot_ratio_to_base")]) for r in rows[1:]]
+    assert ratio[0] == 1.0 and ratio[1] < 1.0 < ratio[2]  # 5 mm and 20 mm tall magnets
+    assert (tmp_path / "out" / "summary.png").stat().st_size > 1000

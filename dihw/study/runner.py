@@ -18,13 +18,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from dihw.errors import InputError
-from dihw.io.atomic import write_text
+from dihw.io.atomic import atomic_path, write_text
 from dihw.study.cases import Case, expand_cases
 from dihw.study.evaluators import resolve, resolve_evaluator
 from dihw.study.spec import Study
 from dihw.study.store import CaseResult, ResultStore
 
-__all__ = ["StudyOutcome", "evaluate_case", "run_study", "write_summary_csv"]
+__all__ = ["StudyOutcome", "evaluate_case", "plot_summary", "run_study", "write_summary_csv"]
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,8 @@ def _dask(cases: list[Case], name: str, scheduler: str) -> Iterator[CaseResult]:
 
 def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None = None,
               scheduler: str | None = None, progress: bool = True,
-              on_result: Callable[[CaseResult], None] | None = None) -> StudyOutcome:
+              on_result: Callable[[CaseResult], None] | None = None,
+              plot: bool = True) -> StudyOutcome:
     """Run every case of ``study`` not yet in ``out_dir/results.sqlite``.
 
     Parameters
@@ -92,7 +93,7 @@ def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None
     study : Study
         A loaded study (:func:`dihw.study.spec.load_study`).
     out_dir : path
-        Output folder: ``results.sqlite`` and ``summary.csv``.
+        Output folder: ``results.sqlite``, ``summary.csv`` and ``summary.png``.
     workers : int, optional
         Local worker processes (default: the CPU count); 0 runs in this process.
     scheduler : str, optional
@@ -101,6 +102,8 @@ def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None
         Show a tqdm bar (cases done, time left).
     on_result : callable, optional
         Called with each result after it is committed.
+    plot : bool
+        Also write ``summary.png`` (c_rot per case).
     """
     from tqdm import tqdm
 
@@ -134,6 +137,8 @@ def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None
         stored = {r.hash: r for r in store.results()}
         results = tuple(stored[c.hash] for c in cases if c.hash in stored)
     write_summary_csv(out_dir / "summary.csv", results)
+    if plot and results:
+        plot_summary(out_dir / "summary.png", results)
     return StudyOutcome(len(cases), skipped, ran, out_dir / "results.sqlite", results)
 
 
@@ -146,16 +151,45 @@ def _fmt(v) -> str:
     return f'"{text}"' if ("," in text or '"' in text) else text
 
 
+def _ratio_to_base(results: tuple[CaseResult, ...]) -> list[float | None]:
+    base = next((r for r in results if r.label == "base"), None)
+    ref = base.rates.get("c_rot") if base is not None else None
+    if not ref:
+        return [None] * len(results)
+    return [r.rates["c_rot"] / ref if "c_rot" in r.rates else None for r in results]
+
+
 def write_summary_csv(path: str | os.PathLike[str], results: tuple[CaseResult, ...]) -> None:
-    """One row per case: hash, label and every rate (units are in the rate names)."""
+    """One row per case: hash, label, every rate (units are in the rate names) and, when
+    the study has a base case with a ``c_rot`` rate, ``c_rot_ratio_to_base``."""
     keys: list[str] = []
     for r in results:
         keys += [k for k in r.rates if k not in keys]
-    lines = [",".join(["hash", "label", *keys, "elapsed_s"])]
-    for r in results:
-        row = [r.hash, _fmt(r.label), *(_fmt(r.rates.get(k)) for k in keys),
+    ratios = _ratio_to_base(results)
+    lines = [",".join(["hash", "label", *keys, "c_rot_ratio_to_base", "elapsed_s"])]
+    for r, ratio in zip(results, ratios, strict=True):
+        row = [r.hash, _fmt(r.label), *(_fmt(r.rates.get(k)) for k in keys), _fmt(ratio),
                f"{r.elapsed_s:.4g}"]
         lines.append(",".join(row))
     write_text(path, "\n".join(lines) + "\n")
+
+
+def plot_summary(path: str | os.PathLike[str], results: tuple[CaseResult, ...],
+                 rate: str = "c_rot", unit: str = "N·m·s/rad") -> None:
+    """Bar chart (PNG) of one rate across the cases, labelled by case."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [(r.label, r.rates.get(rate)) for r in results if r.rates.get(rate) is not None]
+    fig, ax = plt.subplots(figsize=(8, 0.32 * len(rows) + 1.2))
+    ax.barh([lab[:48] for lab, _ in rows], [v for _, v in rows])
+    ax.invert_yaxis()
+    ax.set_xlabel(f"{rate} ({unit})")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110)
+    plt.close(fig)
 
 
