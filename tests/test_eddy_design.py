@@ -57,11 +57,17 @@ def test_defaults_are_stated_in_the_assumptions(rp):
     assert "r_inner defaulted to r_outer − 20 mm = 51 mm" in text
     assert "span defaulted to 30°" in text
     assert "remanence 1.23 T" in text
+    assert "magnets.gap defaulted to the study's base value (gap 2 mm)" in text
     assert "low magnetic Reynolds number" in text
     res = build_layout(design).resolved["magnets"]
     assert (res["r_inner"], res["r_outer"]) == pytest.approx((0.051, 0.071))
     # the base file states its dimensions: none of them is listed as a default
     assert not any("defaulted" in a for a in list_assumptions(parse_design(rp)))
+    coil = {k: v for k, v in rp.items() if k != "magnets"}
+    coil["coils"] = {"ampere_turns": "500 A"}
+    text = "\n".join(list_assumptions(parse_design(coil)))
+    assert "coils.footprint.radius (core radius) defaulted to 10 mm" in text
+    assert "coils.core_length defaulted to 20 mm" in text and "coils.core defaulted to iron" in text
 
 
 @pytest.mark.parametrize("gap", ["0 mm", "-1 mm", 0])

@@ -63,6 +63,11 @@ def list_assumptions(design: EddyDesign) -> list[str]:
                            f"{_mm(res['centre_radius'])} (edge 2 mm inside the rim)")
         out.append(f"magnet remanence {res['remanence_T']:.4g} T ('{m.material}' at "
                    f"{m.temperature:g} °C)")
+        given = m.model_fields_set
+        for key, text in (("gap", f"gap {_mm(m.gap)}"), ("height", f"height {_mm(m.height)}"),
+                          ("material", f"material {m.material}")):
+            if key not in given:
+                out.append(f"magnets.{key} defaulted to the study's base value ({text})")
         if m.segments > 1:
             out.append(f"{m.segments} magnet segments spaced evenly, 360/{m.segments}° apart")
         if m.back_iron is not None:
@@ -71,6 +76,18 @@ def list_assumptions(design: EddyDesign) -> list[str]:
     c = design.coils
     if c is not None:
         res = layout.resolved["coils"]
+        fs = c.footprint
+        if c.placement != "across" and fs.shape == "circle":
+            if fs.radius is None:
+                out.append(f"coils.footprint.radius (core radius) defaulted to "
+                           f"{_mm(res['radius'])}")
+            if fs.centre_radius is None:
+                out.append(f"coils.footprint.centre_radius defaulted to "
+                           f"{_mm(res['centre_radius'])} (edge 2 mm inside the rim)")
+        for key, text in (("core_length", _mm(c.core_length)), ("gap", _mm(c.gap)),
+                          ("core", c.core)):
+            if key not in c.model_fields_set:
+                out.append(f"coils.{key} defaulted to {text}")
         out.append(f"coil equivalent remanence {res['equivalent_remanence_T']:.4g} T from "
                    f"{design.ampere_turns:g} A-turns on a {_mm(c.core_length)} '{c.core}' core")
         if c.placement == "beside":
