@@ -91,8 +91,18 @@ def _apply(base: dict, overrides: dict) -> dict:
     return design
 
 
-def _label(overrides: dict) -> str:
-    return ", ".join(f"{k}={v}" for k, v in overrides.items()) if overrides else "base"
+def _short(value: Any) -> str:
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}={_short(v)}" for k, v in value.items()
+                               if not isinstance(v, dict)) + ", ...}"
+    return str(value)
+
+
+def _label(overrides: dict, prefix: str = "") -> str:
+    if not overrides:
+        return "base"
+    text = ", ".join(f"{k}={_short(v)}" for k, v in overrides.items())
+    return f"{prefix}: {text}" if prefix else text
 
 
 def _hash(payload: dict) -> str:
@@ -119,15 +129,18 @@ def expand_cases(study: Study) -> list[Case]:
             for parameter in overrides:
                 check_parameter(parameter, schema, study.base, overrides,
                                 f"{study.path}:variations[{i}].parameter")
+    # several parameters set together are named by their variation's label
+    prefixes = [v.label if v.cases is not None else "" for v in spec.variations]
     if spec.study.mode == "one_at_a_time":
-        combos = [{}] + [o for group in groups for o in group]
+        combos = [({}, "")] + [(o, p) for group, p in zip(groups, prefixes, strict=True)
+                               for o in group]
     else:
-        combos = [{k: v for o in combo for k, v in o.items()}
-                  for combo in itertools.product(*groups)] if groups else [{}]
+        combos = [({k: v for o in combo for k, v in o.items()}, "")
+                  for combo in itertools.product(*groups)] if groups else [({}, "")]
     cases: list[Case] = []
     seen: set[str] = set()
-    for overrides in combos:
-        label = _label(overrides)
+    for overrides, prefix in combos:
+        label = _label(overrides, prefix)
         try:
             model = validate_design(_apply(study.base, overrides))
         except InputError as exc:
