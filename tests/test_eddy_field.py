@@ -81,3 +81,26 @@ def test_coil_equivalent_remanence_air_core_linearity_and_saturation():
     assert b1 / (MU0 * 500.0 / 0.02) == pytest.approx(5000 / (1 + 4999 / 3))
     b_sat, sat = coil_equivalent_remanence(1e5, 0.02, area, 5000.0, 2.15)
     assert sat and b_sat == 2.15
+
+
+def test_fft_grid_field_matches_direct_quadrature():
+    from dihw.eddy.field_grid import grid_field
+
+    t, g, h = 0.005, 0.002, 0.01
+    arc = SectorFootprint(0.026, 0.071, math.radians(45), 0.3)
+    circle = CircleFootprint(0.012, 0.05, 2.5)
+    faces = (pole_faces(arc, "lower", 1, 1.23, h, g, t)
+             + pole_faces(arc, "upper", 1, 1.23, h, g, t, back_iron_k=0.9)
+             + pole_faces(circle, "lower", -1, 1.0, h, g, t))
+    rng = np.random.default_rng(7)
+    r, th = rng.uniform(0.01, 0.073, 2000), rng.uniform(-np.pi, np.pi, 2000)
+    x, y = r * np.cos(th), r * np.sin(th)
+    direct = thickness_mean_bz(faces, x, y, t)
+    grid = grid_field(faces, t, 0.073)(x, y)
+    peak = np.max(np.abs(direct))
+    assert np.max(np.abs(grid - direct)) < 5e-3 * peak
+    assert np.sqrt(np.mean((grid - direct) ** 2)) < 1e-3 * peak
+    # and the footprint means the layout uses agree closer still
+    xq, yq, wq = arc.quadrature(16)
+    mean_grid = grid_field(faces, t, 0.073)(xq, yq) @ wq / wq.sum()
+    assert mean_grid == pytest.approx(footprint_mean_bz(faces, arc, t), rel=1e-3)

@@ -22,10 +22,11 @@ def coil_base(repo_root):
     return load_toml(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
 
 
-def c_rot(data: dict, part: str = "magnets", order: int = 1, **changes) -> float:
+def c_rot(data: dict, part: str = "magnets", order: int = 1, refine: float = 0.7,
+          **changes) -> float:
     d = copy.deepcopy(data)
     d[part].update(changes)
-    return design_damping(parse_design(d), refine=0.7, order=order).c_rot
+    return design_damping(parse_design(d), refine=refine, order=order).c_rot
 
 
 def test_damping_falls_monotonically_with_gap(base):
@@ -45,8 +46,11 @@ def test_damping_rises_with_height_and_segments(base):
 def test_like_poles_and_complete_ring_give_a_small_fraction(base):
     ref = c_rot(base)
     assert c_rot(base, configuration="like") < 1e-6 * ref  # field odd through the disc
-    # axisymmetric field: no EMF loops (what remains is the polygonal ring outline)
-    assert c_rot(base, coverage="ring", order=2) < 1e-3 * ref
+    # axisymmetric field: no EMF loops; what remains is discretisation of the field's edge
+    # transition, and it falls fast with the mesh (the uniform field shows it converging
+    # to zero in test_eddy_quasi3d)
+    coarse, fine = (c_rot(base, coverage="ring", order=2, refine=r) for r in (0.7, 1.0))
+    assert fine < 3e-3 * ref and fine < coarse / 2
     one = c_rot(base, configuration="one_sided")
     assert 0.15 < one / ref < 0.5
 

@@ -43,13 +43,16 @@ def _clean(obj):
               help="Mesh refinement factor (2 halves the element sizes).")
 @click.option("--order", type=click.IntRange(1, 2), default=2, show_default=True,
               help="Element order of the current-flow potential.")
+@click.option("--field", type=click.Choice(["smooth", "uniform"]), default="smooth",
+              show_default=True, help="Field for c_rot: charged-face (with fringe) or "
+              "footprint-uniform.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
-def quasi3d(design: str, refine: float, order: int, as_json: bool) -> None:
+def quasi3d(design: str, refine: float, order: int, field: str, as_json: bool) -> None:
     """Low-speed damping of DESIGN.toml from the disc-plane current-flow model."""
     from dihw.eddy import design_damping, list_assumptions, load_design
 
     d = load_design(design)
-    result = design_damping(d, refine=refine, order=order)
+    result = design_damping(d, refine=refine, order=order, field=field)
     if as_json:
         out = result.to_dict()
         out["assumptions"] = list_assumptions(d)
@@ -59,11 +62,13 @@ def quasi3d(design: str, refine: float, order: int, as_json: bool) -> None:
     rows = [
         ("c_rot (disc-plane, low speed)", result.c_rot, "N·m·s/rad"),
         ("c_trans = r² c_rot", result.c_trans, "N·s/m"),
+        ("c_rot, footprint-uniform field", q.c_rot, "N·m·s/rad"),
+        ("fringe = smooth / uniform", result.fringe, "-"),
         ("c_local (no closure round the ends)", q.c_local, "N·m·s/rad"),
         ("c_section (unrolled section, r_m)", q.c_section, "N·m·s/rad"),
-        ("closure = c_rot / c_local", q.closure, "-"),
+        ("closure = c_uniform / c_local", q.closure, "-"),
         ("geometry = c_local / c_section", q.geometry, "-"),
-        ("scale = c_rot / c_section", q.scale, "-"),
+        ("scale = c_uniform / c_section", q.scale, "-"),
     ]
     rows += [(f"B_z mean, footprint {i}", r.bz, "T") for i, r in enumerate(result.layout.regions)]
     for name, value, unit in rows:

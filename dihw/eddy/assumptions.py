@@ -16,8 +16,9 @@ MODEL_ASSUMPTIONS = (
     "torque peak; the 2-D section model is needed for the peak and the fall beyond it)",
     "eddy currents flow in the disc plane (thin disc) and the flux density is its "
     "thickness average; the through-thickness circulation a like-pole pair drives is ignored",
-    "flux density uniform over each footprint (its footprint mean from the charged-face "
-    "model) and zero outside: fringing flux beyond the footprint edge is ignored",
+    "c_rot uses the charged-face field itself (fringe included); the correction ratios for "
+    "the unrolled section (closure, geometry, scale) use the footprint-uniform field (each "
+    "footprint at its mean B_z, zero outside), on which the section's reference is defined",
     "magnets uniformly magnetised with recoil permeability 1 in the field model (the "
     "table's recoil permeability is reported, not used)",
     "coil cores are isolated rods (spheroid demagnetising factor), linear up to the "

@@ -1,12 +1,22 @@
-"""Low-speed damping of a whole design through the quasi-3-D disc-plane model."""
+"""Low-speed damping of a whole design through the quasi-3-D disc-plane model.
+
+Two fields drive the same current-flow problem: the footprint-uniform one
+(each footprint at its mean thickness-averaged B_z, zero outside), on which the
+correction ratios for the unrolled section are defined, and the smooth
+charged-face field itself, which adds the fringing flux beyond the footprint
+edges. The design's c_rot is the smooth-field value unless ``field="uniform"``.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from dihw.eddy.design import EddyDesign, build_transmission
+from dihw.eddy.field_grid import grid_field
 from dihw.eddy.layout import Layout, build_layout
-from dihw.eddy.quasi3d import Quasi3DResult, disc_plane_damping
+from dihw.eddy.quasi3d import FieldDamping, Quasi3DResult, disc_plane_damping, field_damping
+from dihw.errors import InputError
 
 __all__ = ["DesignDamping", "design_damping"]
 
@@ -18,11 +28,13 @@ class DesignDamping:
     Attributes
     ----------
     quasi3d : Quasi3DResult
-        Disc-plane result and references.
+        Footprint-uniform disc-plane result with its references and correction ratios.
+    smooth : FieldDamping or None
+        Disc-plane result under the smooth charged-face field (None if not computed).
     layout : Layout
         Footprints and their mean flux densities.
     c_rot : float
-        Flywheel damping, N·m·s/rad.
+        Flywheel damping, N·m·s/rad (smooth-field value unless ``field="uniform"``).
     c_rot_segments : float
         Damping per footprint region, N·m·s/rad (c_rot / number of regions).
     c_trans : float
@@ -32,18 +44,29 @@ class DesignDamping:
     """
 
     quasi3d: Quasi3DResult
+    smooth: FieldDamping | None
     layout: Layout
     c_rot: float
     c_rot_segments: float
     c_trans: float
     ratio: float
 
+    @property
+    def fringe(self) -> float:
+        """Smooth-field over footprint-uniform damping (NaN if either is missing or zero)."""
+        if self.smooth is None or not self.quasi3d.c_rot > 0:
+            return float("nan")
+        return self.smooth.c_rot / self.quasi3d.c_rot
+
     def to_dict(self) -> dict:
-        """JSON-ready summary (SI units in the key names)."""
+        """JSON-ready summary (SI units: N·m·s/rad, N·s/m, rad/m, T)."""
         return {
             "c_rot": self.c_rot,
             "c_rot_segments": self.c_rot_segments,
             "c_trans": self.c_trans,
+            "c_rot_uniform": self.quasi3d.c_rot,
+            "c_rot_smooth": None if self.smooth is None else self.smooth.c_rot,
+            "fringe": self.fringe,
             "transmission_ratio_rad_m": self.ratio,
             "bz_T": [r.bz for r in self.layout.regions],
             "quasi3d": self.quasi3d.to_dict(),
@@ -51,7 +74,8 @@ class DesignDamping:
         }
 
 
-def design_damping(design: EddyDesign, refine: float = 1.0, order: int = 2) -> DesignDamping:
+def design_damping(design: EddyDesign, refine: float = 1.0, order: int = 2,
+                   field: Literal["smooth", "uniform"] = "smooth") -> DesignDamping:
     """Low-speed c_rot and c_trans of ``design`` from the disc-plane model.
 
     Parameters
@@ -62,7 +86,14 @@ def design_damping(design: EddyDesign, refine: float = 1.0, order: int = 2) -> D
         Mesh refinement factor (2 halves the element sizes).
     order : {1, 2}
         Element order of the current-flow potential.
+    field : {"smooth", "uniform"}
+        Which field gives ``c_rot``: the charged-face field with its fringe (default),
+        or the footprint-uniform one (faster: no second solve).
     """
+    if field not in ("smooth", "uniform"):
+        raise InputError("field", field, "must be 'smooth' or 'uniform'")
+    if not refine > 0:
+        raise InputError("refine", refine, "must be > 0")
     layout = build_layout(design)
     disc = layout.disc
     fps = tuple(r.footprint for r in layout.regions)
@@ -70,7 +101,13 @@ def design_damping(design: EddyDesign, refine: float = 1.0, order: int = 2) -> D
     smallest = min(min(fp.r_max - fp.r_min, fp.section_length) for fp in fps)
     h_fp = smallest / (12.0 * refine)
     h_far = max(h_fp, 0.5 * (disc.d_o - disc.d_i) / (6.0 * refine))
-    q = disc_plane_damping(0.5 * disc.d_i, 0.5 * disc.d_o, disc.t, disc.material.conductivity,
-                           fps, bz, h_footprint=h_fp, h_far=h_far, order=order)
+    args = (0.5 * disc.d_i, 0.5 * disc.d_o, disc.t, disc.material.conductivity, fps)
+    q = disc_plane_damping(*args, bz, h_footprint=h_fp, h_far=h_far, order=order)
+    smooth = None
+    c_rot = q.c_rot
+    if field == "smooth":
+        bz_of = grid_field(list(layout.faces), disc.t, 0.5 * disc.d_o)
+        smooth = field_damping(*args, bz_of, h_footprint=h_fp, h_far=h_far, order=order)
+        c_rot = smooth.c_rot
     ratio = build_transmission(design.transmission).ratio
-    return DesignDamping(q, layout, q.c_rot, q.c_rot / len(fps), ratio**2 * q.c_rot, ratio)
+    return DesignDamping(q, smooth, layout, c_rot, c_rot / len(fps), ratio**2 * c_rot, ratio)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dihw.eddy.footprint import Footprint
+from dihw.eddy.footprint import Footprint, RingFootprint
 
 __all__ = [
     "ChargedFace",
@@ -95,19 +95,49 @@ def thickness_mean_bz(faces: list[ChargedFace], x: np.ndarray, y: np.ndarray,
     """
     x = np.asarray(x, dtype=float).ravel()
     y = np.asarray(y, dtype=float).ravel()
+    rings = [f for f in faces if isinstance(f.footprint, RingFootprint)]
+    if rings:  # axisymmetric: evaluate on a radial line and interpolate
+        r = np.hypot(x, y)
+        grid = np.linspace(r.min(), r.max(), 801) if r.size else r
+        line = _direct(rings, grid, np.zeros_like(grid), thickness, panels)
+        rest = [f for f in faces if not isinstance(f.footprint, RingFootprint)]
+        return np.interp(r, grid, line) + _direct(rest, x, y, thickness, panels)
+    return _direct(faces, x, y, thickness, panels)
+
+
+def _kernel_sum(face: ChargedFace, x: np.ndarray, y: np.ndarray, half: float,
+                n: int) -> np.ndarray:
+    xs, ys, ws = face.footprint.quadrature(n)
+    out = np.empty_like(x)
+    for chunk in range(0, x.size, 512):
+        xc, yc = x[chunk:chunk + 512, None], y[chunk:chunk + 512, None]
+        rho2 = (xc - xs) ** 2 + (yc - ys) ** 2
+        kern = 1.0 / np.sqrt(rho2 + (-half - face.z) ** 2) - 1.0 / np.sqrt(
+            rho2 + (half - face.z) ** 2)
+        out[chunk:chunk + 512] = kern @ ws
+    return out
+
+
+def _direct(faces: list[ChargedFace], x: np.ndarray, y: np.ndarray, thickness: float,
+            panels: int) -> np.ndarray:
     half = 0.5 * thickness
     out = np.zeros_like(x)
     for face in faces:
         dist = min(abs(face.z - half), abs(face.z + half))
         size = face.footprint.r_max - face.footprint.r_min
         n = panels or int(min(64, max(12, math.ceil(3.0 * size / dist))))
-        xs, ys, ws = face.footprint.quadrature(n)
-        for chunk in range(0, x.size, 512):
-            xc, yc = x[chunk:chunk + 512, None], y[chunk:chunk + 512, None]
-            rho2 = (xc - xs) ** 2 + (yc - ys) ** 2
-            kern = 1.0 / np.sqrt(rho2 + (-half - face.z) ** 2) - 1.0 / np.sqrt(
-                rho2 + (half - face.z) ** 2)
-            out[chunk:chunk + 512] += face.density * (kern @ ws)
+        if panels or isinstance(face.footprint, RingFootprint) or x.size < 2000:
+            out += face.density * _kernel_sum(face, x, y, half, n)
+            continue
+        # far from the face the kernel is smooth on the footprint's scale: a coarse rule
+        xs, ys, _ = face.footprint.quadrature(4)
+        cx, cy = xs.mean(), ys.mean()
+        reach = np.sqrt(np.max((xs - cx) ** 2 + (ys - cy) ** 2)) + 0.5 * size
+        near = (x - cx) ** 2 + (y - cy) ** 2 < (reach + 10.0 * dist) ** 2
+        part = np.empty_like(x)
+        part[near] = _kernel_sum(face, x[near], y[near], half, n)
+        part[~near] = _kernel_sum(face, x[~near], y[~near], half, 12)
+        out += face.density * part
     return out / (4.0 * math.pi * thickness)
 
 

@@ -101,7 +101,9 @@ class SectorFootprint(Footprint):
 
     def quadrature(self, n):
         rq, wr = _gauss(n, self.r_inner, self.r_outer)
-        tq, wt = _gauss(n, self.angle - 0.5 * self.span, self.angle + 0.5 * self.span)
+        # as many points per length along the arc as across it
+        nt = max(n, math.ceil(n * self.span * self.r_outer / (self.r_outer - self.r_inner)))
+        tq, wt = _gauss(nt, self.angle - 0.5 * self.span, self.angle + 0.5 * self.span)
         R, T = np.meshgrid(rq, tq, indexing="ij")
         W = np.outer(wr * rq, wt)
         return (R * np.cos(T)).ravel(), (R * np.sin(T)).ravel(), W.ravel()
@@ -185,7 +187,12 @@ class RingFootprint(Footprint):
         return np.where((r >= self.r_inner) & (r <= self.r_outer), 2.0 * np.pi, 0.0)
 
     def quadrature(self, n):
-        return SectorFootprint(self.r_inner, self.r_outer, 2.0 * np.pi).quadrature(n)
+        rq, wr = _gauss(n, self.r_inner, self.r_outer)
+        nt = max(2 * n, math.ceil(n * 2 * np.pi * self.r_outer / (self.r_outer - self.r_inner)))
+        tq = 2.0 * np.pi * (np.arange(nt) + 0.5) / nt  # periodic: the midpoint rule
+        R, T = np.meshgrid(rq, tq, indexing="ij")
+        W = np.outer(wr * rq, np.full(nt, 2.0 * np.pi / nt))
+        return (R * np.cos(T)).ravel(), (R * np.sin(T)).ravel(), W.ravel()
 
 
 def covered_angle(footprints: tuple[Footprint, ...], r: np.ndarray) -> np.ndarray:

@@ -2,7 +2,8 @@
 
 Resolves every default dimension, places the segments, checks that footprints
 lie on the disc and do not overlap, and evaluates the mean axial flux density
-over each footprint with the charged-face model of :mod:`dihw.eddy.field`.
+over each footprint with the charged-face model of :mod:`dihw.eddy.field`
+(evaluated by FFT convolution, :mod:`dihw.eddy.field_grid`).
 """
 
 from __future__ import annotations
@@ -13,13 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dihw.eddy import design as d
-from dihw.eddy.field import (
-    ChargedFace,
-    coil_equivalent_remanence,
-    footprint_mean_bz,
-    pole_faces,
-    thickness_mean_bz,
-)
+from dihw.eddy.field import ChargedFace, coil_equivalent_remanence, pole_faces
+from dihw.eddy.field_grid import grid_field
 from dihw.eddy.footprint import (
     CircleFootprint,
     Footprint,
@@ -224,15 +220,11 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
             if c.placement != "across":
                 regions.append((fp, "coil"))
     out = []
+    bz_of = grid_field(faces, t, 0.5 * disc.d_o) if fields and faces else None
     for fp, label in regions:
-        if not fields:
+        if bz_of is None:
             out.append(Region(fp, math.nan, label))
             continue
-        own = [f for f in faces if f.footprint is fp]
-        rest = [f for f in faces if f.footprint is not fp]
-        bz = footprint_mean_bz(own, fp, t, quadrature)
-        if rest:  # fringe of the other segments: smooth there, a coarse rule is enough
-            xq, yq, wq = fp.quadrature(8)
-            bz += float(thickness_mean_bz(rest, xq, yq, t, panels=12) @ wq / wq.sum())
-        out.append(Region(fp, bz, label))
+        xq, yq, wq = fp.quadrature(quadrature)
+        out.append(Region(fp, float(bz_of(xq, yq) @ wq / wq.sum()), label))
     return Layout(disc, tuple(out), tuple(faces), resolved, tuple(notes))

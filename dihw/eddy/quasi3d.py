@@ -32,6 +32,7 @@ damping by; ``geometry = c_local / c_section`` is its purely geometric part
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -40,7 +41,14 @@ from dihw.eddy.disc_mesh import mesh_disc
 from dihw.eddy.footprint import Footprint, RingFootprint
 from dihw.errors import InputError, SolverError
 
-__all__ = ["Quasi3DResult", "disc_plane_damping", "local_reference", "section_reference"]
+__all__ = [
+    "FieldDamping",
+    "Quasi3DResult",
+    "disc_plane_damping",
+    "field_damping",
+    "local_reference",
+    "section_reference",
+]
 
 
 @dataclass(frozen=True)
@@ -112,6 +120,97 @@ def section_reference(footprints: tuple[Footprint, ...], bz: tuple[float, ...],
                                        * r_m**2 * np.sum(b * b * areas))
 
 
+def _check_disc(r_inner: float, r_outer: float, thickness: float, conductivity: float) -> None:
+    if not (conductivity > 0 and thickness > 0 and r_outer > r_inner >= 0):
+        raise InputError("disc", (r_inner, r_outer, thickness, conductivity),
+                         "needs 0 ≤ r_inner < r_outer, t > 0, σ > 0")
+
+
+def _sizes(footprints, r_inner, r_outer, h_footprint, h_far) -> tuple[float, float]:
+    smallest = min(min(fp.r_max - fp.r_min, fp.section_length) for fp in footprints)
+    h_fp = h_footprint or smallest / 16.0
+    return h_fp, h_far or max(h_fp, (r_outer - r_inner) / 8.0)
+
+
+def _element(order: int):
+    from skfem import ElementTriP1, ElementTriP2
+
+    if order not in (1, 2):
+        raise InputError("order", order, "must be 1 or 2")
+    return ElementTriP1() if order == 1 else ElementTriP2()
+
+
+def _solve(basis, b_qp: np.ndarray, conductivity: float, thickness: float):
+    """Solve for φ with B_z given at the quadrature points; return (c_rot, c_dissipation)."""
+    from skfem import BilinearForm, Functional, LinearForm, condense, solve
+
+    @BilinearForm
+    def stiffness(u, v, w):
+        return conductivity * (u.grad[0] * v.grad[0] + u.grad[1] * v.grad[1])
+
+    @LinearForm
+    def drive(v, w):  # Ω = 1 rad/s: c_rot does not depend on Ω at low Rm
+        x, y = w.x
+        return conductivity * w.b * (x * v.grad[0] + y * v.grad[1])
+
+    A = stiffness.assemble(basis)
+    rhs = drive.assemble(basis, b=b_qp)
+    phi = solve(*condense(A, rhs, D=np.array([0])))
+    grad = basis.interpolate(phi).grad
+
+    @Functional
+    def torque(w):  # −T = t ∫ B_z r·J dA with J = σ(u − ∇φ), u = B_z (x, y)
+        x, y = w.x
+        jx = conductivity * (w.b * x - w.g[0])
+        jy = conductivity * (w.b * y - w.g[1])
+        return w.b * (x * jx + y * jy)
+
+    @Functional
+    def dissipation(w):
+        x, y = w.x
+        return conductivity * ((w.b * x - w.g[0]) ** 2 + (w.b * y - w.g[1]) ** 2)
+
+    c_rot = thickness * torque.assemble(basis, b=b_qp, g=grad)
+    c_diss = thickness * dissipation.assemble(basis, b=b_qp, g=grad)
+    if not math.isclose(c_rot, c_diss, rel_tol=1e-6, abs_tol=1e-12 * max(c_diss, 1e-300)):
+        raise SolverError(f"energy balance failed: torque {c_rot:.6g} vs dissipation "
+                          f"{c_diss:.6g} N·m·s/rad")
+    return float(c_rot), float(c_diss)
+
+
+@dataclass(frozen=True)
+class FieldDamping:
+    """Disc-plane damping under a smooth field: c_rot and its dissipation check (N·m·s/rad)."""
+
+    c_rot: float
+    c_rot_dissipation: float
+    n_elements: int
+    n_dofs: int
+
+
+def field_damping(r_inner: float, r_outer: float, thickness: float, conductivity: float,
+                  footprints: tuple[Footprint, ...], field: Callable[[np.ndarray, np.ndarray],
+                                                                      np.ndarray],
+                  h_footprint: float | None = None, h_far: float | None = None,
+                  order: int = 2, grading: float = 0.15) -> FieldDamping:
+    """Low-speed damping of the disc under a smooth axial field ``field(x, y)`` (T).
+
+    The same current-flow problem as :func:`disc_plane_damping`, with B_z evaluated at
+    every quadrature point, so fringing beyond the footprints is included. The mesh is
+    refined near ``footprints`` (sizes as there, growing slower: ``grading``).
+    """
+    from skfem import Basis
+
+    _check_disc(r_inner, r_outer, thickness, conductivity)
+    h_fp, h_far = _sizes(footprints, r_inner, r_outer, h_footprint, h_far)
+    mesh, _ = mesh_disc(r_inner, r_outer, tuple(footprints), h_fp, h_far, grading=grading)
+    basis = Basis(mesh, _element(order), intorder=2 * order)
+    x, y = (np.asarray(c) for c in basis.mapping.F(basis.quadrature[0]))
+    b_qp = np.asarray(field(x.ravel(), y.ravel()), dtype=float).reshape(x.shape)
+    c_rot, c_diss = _solve(basis, b_qp, conductivity, thickness)
+    return FieldDamping(c_rot, c_diss, int(mesh.t.shape[1]), int(basis.N))
+
+
 def disc_plane_damping(r_inner: float, r_outer: float, thickness: float, conductivity: float,
                        footprints: tuple[Footprint, ...], bz: tuple[float, ...],
                        h_footprint: float | None = None, h_far: float | None = None,
@@ -136,66 +235,20 @@ def disc_plane_damping(r_inner: float, r_outer: float, thickness: float, conduct
     order : {1, 2}
         Lagrange element order for φ.
     """
-    from skfem import (
-        Basis,
-        BilinearForm,
-        ElementTriP0,
-        ElementTriP1,
-        ElementTriP2,
-        Functional,
-        LinearForm,
-        condense,
-        solve,
-    )
+    from skfem import Basis, ElementTriP0
 
     if len(footprints) != len(bz) or not footprints:
         raise InputError("bz", bz, "needs one flux density per footprint")
-    if not (conductivity > 0 and thickness > 0 and r_outer > r_inner >= 0):
-        raise InputError("disc", (r_inner, r_outer, thickness, conductivity),
-                         "needs 0 ≤ r_inner < r_outer, t > 0, σ > 0")
-    smallest = min(min(fp.r_max - fp.r_min, fp.section_length) for fp in footprints)
-    h_fp = h_footprint or smallest / 16.0
-    h_far = h_far or max(h_fp, (r_outer - r_inner) / 8.0)
+    _check_disc(r_inner, r_outer, thickness, conductivity)
+    h_fp, h_far = _sizes(footprints, r_inner, r_outer, h_footprint, h_far)
     mesh, region = mesh_disc(r_inner, r_outer, tuple(footprints), h_fp, h_far)
     b_elem = np.where(region >= 0, np.asarray(bz, dtype=float)[np.maximum(region, 0)], 0.0)
-    element = {1: ElementTriP1(), 2: ElementTriP2()}[order]
-    basis = Basis(mesh, element, intorder=2 * order)
-    bfield = basis.with_element(ElementTriP0()).interpolate(b_elem)
-
-    @BilinearForm
-    def stiffness(u, v, w):
-        return conductivity * (u.grad[0] * v.grad[0] + u.grad[1] * v.grad[1])
-
-    @LinearForm
-    def drive(v, w):  # Ω = 1 rad/s: c_rot does not depend on Ω at low Rm
-        x, y = w.x
-        return conductivity * w.b * (x * v.grad[0] + y * v.grad[1])
-
-    A = stiffness.assemble(basis)
-    rhs = drive.assemble(basis, b=bfield)
-    phi = solve(*condense(A, rhs, D=np.array([0])))
-    grad = basis.interpolate(phi).grad
-
-    @Functional
-    def torque(w):  # −T = t ∫ B_z r·J dA with J = σ(u − ∇φ), u = B_z (x, y)
-        x, y = w.x
-        jx = conductivity * (w.b * x - w.g[0])
-        jy = conductivity * (w.b * y - w.g[1])
-        return w.b * (x * jx + y * jy)
-
-    @Functional
-    def dissipation(w):
-        x, y = w.x
-        return conductivity * ((w.b * x - w.g[0]) ** 2 + (w.b * y - w.g[1]) ** 2)
-
-    c_rot = thickness * torque.assemble(basis, b=bfield, g=grad)
-    c_diss = thickness * dissipation.assemble(basis, b=bfield, g=grad)
-    if not math.isclose(c_rot, c_diss, rel_tol=1e-6, abs_tol=1e-12 * max(c_diss, 1e-300)):
-        raise SolverError(f"energy balance failed: torque {c_rot:.6g} vs dissipation "
-                          f"{c_diss:.6g} N·m·s/rad")
+    basis = Basis(mesh, _element(order), intorder=2 * order)
+    b_qp = np.asarray(basis.with_element(ElementTriP0()).interpolate(b_elem))
+    c_rot, c_diss = _solve(basis, b_qp, conductivity, thickness)
     c_loc = local_reference(tuple(footprints), tuple(bz), conductivity, thickness)
     c_sec = section_reference(tuple(footprints), tuple(bz), conductivity, thickness)
     return Quasi3DResult(
-        c_rot=float(c_rot), c_rot_dissipation=float(c_diss), c_local=c_loc, c_section=c_sec,
+        c_rot=c_rot, c_rot_dissipation=c_diss, c_local=c_loc, c_section=c_sec,
         closure=_ratio(c_rot, c_loc), geometry=_ratio(c_loc, c_sec), scale=_ratio(c_rot, c_sec),
         n_elements=int(mesh.t.shape[1]), n_dofs=int(basis.N))

@@ -30,7 +30,8 @@ def quasi3d_case(inputs: dict, speeds: list[float], fit: dict[str, Any],
     fit : dict
         ``linear_max`` (rad/s, default 100).
     options : dict
-        ``refine`` (mesh refinement factor, default 1) and ``order`` (1 or 2, default 2).
+        ``refine`` (mesh refinement factor, default 1), ``order`` (1 or 2, default 2) and
+        ``field`` ("smooth", the default, or "uniform").
 
     Returns
     -------
@@ -41,7 +42,8 @@ def quasi3d_case(inputs: dict, speeds: list[float], fit: dict[str, Any],
     """
     design = parse_design(inputs)
     result = design_damping(design, refine=float(options.get("refine", 1.0)),
-                            order=int(options.get("order", 2)))
+                            order=int(options.get("order", 2)),
+                            field=options.get("field", "smooth"))
     torque = [result.c_rot * s for s in speeds]
     hi = to_si(fit.get("linear_max", 100.0), "angular_velocity", "fit.linear_max")
     line = linear_fit(speeds, torque, max_speed=hi)
@@ -53,6 +55,8 @@ def quasi3d_case(inputs: dict, speeds: list[float], fit: dict[str, Any],
         "c_rot_segments": result.c_rot_segments,
         "c_trans": float(transmission.damping(line.c)),
         "linear_velocity_max_m_s": linear_velocity_range(hi, transmission)[1],
+        "c_rot_uniform": q.c_rot,
+        "fringe": None if result.fringe != result.fringe else result.fringe,
         "closure": q.to_dict()["closure"],
         "geometry": q.to_dict()["geometry"],
         "scale": q.to_dict()["scale"],

@@ -1,0 +1,93 @@
+"""The charged-face field on a grid by FFT convolution: fast evaluation over a whole disc.
+
+The thickness-averaged axial field of a face is the convolution of its
+footprint indicator χ with the face kernel
+k(ρ) = (1/4π t) [1/√(ρ² + (t/2 + z_f)²) − 1/√(ρ² + (t/2 − z_f)²)],
+so every face costs one FFT convolution on a Cartesian grid instead of a
+double quadrature per evaluation point. The indicator is supersampled
+(fractional cell coverage) and the result is interpolated with cubic splines;
+:func:`dihw.eddy.field.thickness_mean_bz` is the direct reference it is
+tested against.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from dihw.eddy.field import ChargedFace
+
+__all__ = ["grid_field"]
+
+
+def _coverage(footprint, xs: np.ndarray, supersample: int) -> np.ndarray:
+    """Fraction of each grid cell (centres ``xs`` × ``xs``) inside ``footprint``."""
+    h = xs[1] - xs[0]
+    cover = np.zeros((xs.size, xs.size))
+    # only cells that can touch the footprint: those within its outer radius
+    sel = np.abs(xs) <= footprint.r_max + h
+    sub = xs[sel]
+    offsets = (np.arange(supersample) + 0.5) / supersample - 0.5
+    part = np.zeros((sub.size, sub.size))
+    for ox in offsets:
+        for oy in offsets:
+            X, Y = np.meshgrid(sub + ox * h, sub + oy * h, indexing="ij")
+            part += footprint.contains(X, Y)
+    cover[np.ix_(sel, sel)] = part / supersample**2
+    return cover
+
+
+def grid_field(faces: list[ChargedFace], thickness: float, radius: float,
+               spacing: float | None = None,
+               supersample: int = 5) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """Return B̄_z(x, y) (T), the thickness-averaged field of ``faces``, for |x|, |y| ≤ radius.
+
+    Parameters
+    ----------
+    faces : list of ChargedFace
+        Pole faces (and images).
+    thickness : float
+        Disc thickness, m.
+    radius : float
+        Half-width of the square the field is wanted on (the disc's outer radius), m.
+    spacing : float, optional
+        Grid spacing, m (default: a quarter of the smallest face-to-disc distance).
+    supersample : int
+        Sub-cells per cell side for the footprint coverage.
+    """
+    from scipy.ndimage import map_coordinates
+    from scipy.signal import fftconvolve
+
+    half = 0.5 * thickness
+    dists = [min(abs(f.z - half), abs(f.z + half)) for f in faces]
+    h = spacing or (min(dists) / 4.0 if faces else radius / 50.0)
+    n = math.ceil(radius / h) + 4
+    xs = (np.arange(-n, n + 1)) * h
+    total = np.zeros((xs.size, xs.size))
+    kx = np.arange(-2 * n, 2 * n + 1) * h  # twice as wide: the convolution is complete
+    rho2 = kx[:, None] ** 2 + kx[None, :] ** 2
+    # faces sharing a footprint are summed first: one convolution per (footprint, plane)
+    weights: dict[tuple[int, float], float] = {}
+    footprints = {}
+    for face in faces:
+        key = (id(face.footprint), face.z)
+        weights[key] = weights.get(key, 0.0) + face.density
+        footprints[id(face.footprint)] = face.footprint
+    coverage = {k: _coverage(fp, xs, supersample) for k, fp in footprints.items()}
+    total = np.zeros((xs.size, xs.size))
+    for (key, z), density in weights.items():
+        kern = (1.0 / np.sqrt(rho2 + (half + z) ** 2)
+                - 1.0 / np.sqrt(rho2 + (half - z) ** 2)) / (4 * math.pi * thickness)
+        full = fftconvolve(coverage[key], kern, mode="full")
+        c = 2 * n
+        total += density * h * h * full[c:c + xs.size, c:c + xs.size]
+
+    def field(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float).ravel()
+        y = np.asarray(y, dtype=float).ravel()
+        coords = np.vstack([(x - xs[0]) / h, (y - xs[0]) / h])
+        return map_coordinates(total, coords, order=3, mode="nearest")
+
+    return field
