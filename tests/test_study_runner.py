@@ -177,5 +177,10 @@ def test_process_pool_and_dask_cluster_give_identical_numbers(tmp_path, repo_roo
                          progress=False)
     assert dask.ran == 9 and numbers(dask.results) == numbers(ref.results)
     summary = (tmp_path / "dask" / "summary.csv").read_text().splitlines()
-    assert summary[0].startswith("hash,label,c_rot,r2,c_rot_segments,c_trans")
+    header = summary[0].split(",")
+    assert header[:3] == ["hash", "label", "c_rot"] and "c_trans" in header
     assert len(summary) == 10
+    # the low-speed model's curve is a line: both slopes of the two-region fit equal c_rot
+    for r in dask.results:
+        assert r.rates["c_rot_low"] == pytest.approx(r.rates["c_rot"], rel=1e-9)
+        assert r.rates["c_rot_high"] == pytest.approx(r.rates["c_rot"], rel=1e-9)

@@ -226,5 +226,7 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
             out.append(Region(fp, math.nan, label))
             continue
         xq, yq, wq = fp.quadrature(quadrature)
-        out.append(Region(fp, float(bz_of(xq, yq) @ wq / wq.sum()), label))
+        bz = float(bz_of(xq, yq) @ wq / wq.sum())
+        # like poles cancel exactly in the thickness mean: keep round-off out of the ratios
+        out.append(Region(fp, bz if abs(bz) > 1e-9 else 0.0, label))
     return Layout(disc, tuple(out), tuple(faces), resolved, tuple(notes))

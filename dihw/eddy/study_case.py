@@ -11,7 +11,7 @@ from typing import Any
 
 from dihw.eddy.damping import design_damping
 from dihw.eddy.design import build_transmission, parse_design
-from dihw.eddy.fit import linear_fit, linear_velocity_range
+from dihw.eddy.fit import linear_fit, linear_velocity_range, two_region_fit
 from dihw.units import to_si
 
 __all__ = ["quasi3d_case"]
@@ -28,7 +28,8 @@ def quasi3d_case(inputs: dict, speeds: list[float], fit: dict[str, Any],
     speeds : list of float
         Flywheel speeds, rad/s.
     fit : dict
-        ``linear_max`` (rad/s, default 100).
+        ``linear_max`` (rad/s, default 100) and ``break_speed`` (rad/s, default 50) of the
+        two-region fit (slopes ``c_rot_low`` below, ``c_rot_high`` above the break).
     options : dict
         ``refine`` (mesh refinement factor, default 1), ``order`` (1 or 2, default 2) and
         ``field`` ("smooth", the default, or "uniform").
@@ -46,12 +47,16 @@ def quasi3d_case(inputs: dict, speeds: list[float], fit: dict[str, Any],
                             field=options.get("field", "smooth"))
     torque = [result.c_rot * s for s in speeds]
     hi = to_si(fit.get("linear_max", 100.0), "angular_velocity", "fit.linear_max")
+    brk = to_si(fit.get("break_speed", 50.0), "angular_velocity", "fit.break_speed")
     line = linear_fit(speeds, torque, max_speed=hi)
+    hinge = two_region_fit(speeds, torque, break_speed=brk, max_speed=hi)
     transmission = build_transmission(design.transmission)
     q = result.quasi3d
     rates = {
         "c_rot": line.c,
         "r2": line.r2,
+        "c_rot_low": hinge.c1,
+        "c_rot_high": hinge.c2,
         "c_rot_segments": result.c_rot_segments,
         "c_trans": float(transmission.damping(line.c)),
         "linear_velocity_max_m_s": linear_velocity_range(hi, transmission)[1],
