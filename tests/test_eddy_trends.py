@@ -68,3 +68,19 @@ def test_coil_damping_grows_as_current_squared_until_the_core_saturates(coil_bas
     # ferrite saturates at 0.38 T: beyond it the damping stops growing as I²
     f4, f8 = (c_rot(coil_base, "coils", current=f"{i} A", core="ferrite") for i in (4, 8))
     assert f8 / f4 < 4.0 * 0.5
+
+
+def test_base_design_is_mesh_converged_and_reports_its_correction(repo_root):
+    from dihw.eddy import load_design
+
+    design = load_design(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+    coarse, fine = (design_damping(design, refine=r) for r in (1.0, 2.0))
+    assert fine.c_rot == pytest.approx(coarse.c_rot, rel=2e-3)
+    assert fine.quasi3d.c_rot == pytest.approx(coarse.quasi3d.c_rot, rel=2e-3)
+    assert fine.smooth.c_rot == pytest.approx(fine.smooth.c_rot_dissipation, rel=1e-9)
+    # the size of the corrections for the study's rack-and-pinion base: currents closing
+    # in the plane keep about a third of what a radially uniform section would carry
+    q = fine.quasi3d
+    assert 0.30 < q.closure < 0.40 and 1.1 < q.geometry < 1.3 and 0.38 < q.scale < 0.46
+    assert 1.15 < fine.fringe < 1.35  # fringing flux beyond the footprint adds about a fifth
+    assert fine.c_trans == pytest.approx(100.0**2 * fine.c_rot)
