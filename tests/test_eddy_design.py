@@ -76,6 +76,19 @@ def test_gap_not_positive_is_one_error(rp, gap):
         parse_design(with_(rp, magnets__gap=gap))
 
 
+def test_gap_per_side(rp):
+    from dihw.eddy import design_damping
+
+    with pytest.raises(InputError, match=r"magnets\.gap_upper = -0\.001: must be > 0 m"):
+        parse_design(with_(rp, magnets__gap_upper="-1 mm"))
+    same = design_damping(parse_design(with_(rp, magnets__gap_upper="2 mm")), refine=0.5,
+                          order=1, field="uniform")
+    base = design_damping(parse_design(rp), refine=0.5, order=1, field="uniform")
+    wider = design_damping(parse_design(with_(rp, magnets__gap_upper="6 mm")), refine=0.5,
+                           order=1, field="uniform")
+    assert same.c_rot == base.c_rot and wider.c_rot < base.c_rot
+
+
 def test_footprint_outside_the_disc(rp):
     with pytest.raises(InputError, match=r"r_outer = 0\.075.*beyond the outer rim"):
         parse_design(with_(rp, magnets__footprint__r_outer="75 mm"))

@@ -14,13 +14,14 @@ __all__ = ["MODEL_ASSUMPTIONS", "list_assumptions"]
 MODEL_ASSUMPTIONS = (
     "low magnetic Reynolds number: eddy currents do not alter the field (valid below the "
     "torque peak; the 2-D section model is needed for the peak and the fall beyond it)",
-    "eddy currents flow in the disc plane (thin disc) and the flux density is its "
-    "thickness average; the through-thickness circulation a like-pole pair drives is ignored",
+    "thin disc: eddy currents flow in its plane, driven by the thickness-averaged flux "
+    "density; currents a like-pole pair drives round the thickness (its field is odd "
+    "through the disc) are not modelled, so like poles give zero here",
     "c_rot uses the charged-face field itself (fringe included); the correction ratios for "
     "the unrolled section (closure, geometry, scale) use the footprint-uniform field (each "
     "footprint at its mean B_z, zero outside), on which the section's reference is defined",
     "magnets uniformly magnetised with recoil permeability 1 in the field model (the "
-    "table's recoil permeability is reported, not used)",
+    "table's recoil permeability, 1.03-1.1, is not used)",
     "coil cores are isolated rods (spheroid demagnetising factor), linear up to the "
     "saturation flux density, then capped; winding thickness and core eddy currents ignored",
     "back iron and pole pieces are infinite planes of their permeability (first image only)",

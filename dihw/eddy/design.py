@@ -91,6 +91,7 @@ class MagnetSpec(FrozenModel):
     height: Length = 0.010
     configuration: Literal["opposite", "like", "one_sided"] = "opposite"
     gap: Length = 0.002
+    gap_upper: Length | None = None  # the upper side's gap if it differs from ``gap``
     coverage: Literal["partial", "ring"] = "partial"
     temperature: float = 20.0  # °C
     footprint: FootprintSpec = FootprintSpec()
@@ -164,10 +165,11 @@ def _check(design: EddyDesign) -> EddyDesign:
     build_transmission(design.transmission)
     if design.magnets is None and design.coils is None:
         raise InputError("magnets", None, "a design needs a [magnets] or a [coils] table")
-    for part in ("magnets", "coils"):
+    for part, key in (("magnets", "gap"), ("magnets", "gap_upper"), ("coils", "gap")):
         spec = getattr(design, part)
-        if spec is not None and not spec.gap > 0:
-            raise InputError(f"{part}.gap", spec.gap,
+        value = getattr(spec, key) if spec is not None else None
+        if value is not None and not value > 0:
+            raise InputError(f"{part}.{key}", value,
                              "must be > 0 m: at 0 or less the pole face touches or overlaps "
                              "the disc")
     c = design.coils

@@ -170,9 +170,10 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
         if m.back_iron is not None:
             mu = m.back_iron.relative_permeability
             k = (mu - 1.0) / (mu + 1.0)
+        gaps = {"lower": m.gap, "upper": m.gap if m.gap_upper is None else m.gap_upper}
         for fp in magnet_fps:
             for side, pol in _SIDES[m.configuration]:
-                faces += pole_faces(fp, side, pol, br, m.height, m.gap, t, back_iron_k=k)
+                faces += pole_faces(fp, side, pol, br, m.height, gaps[side], t, back_iron_k=k)
                 by_side[side].append(fp)
             regions.append((fp, "magnet"))
         resolved["magnets"]["remanence_T"] = br
