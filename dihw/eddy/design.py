@@ -133,7 +133,7 @@ class EddyDesign(FrozenModel):
 
 
 def build_disc(spec: FlywheelSpec) -> AnnularDisc:
-    """The :class:`~dihw.flywheel.disc.AnnularDisc` of ``[flywheel]``."""
+    """The :class:`~dihw.flywheel.disc.AnnularDisc` of ``[flywheel]`` (``spec``)."""
     try:
         material = get_material(spec.material)
     except InputError as exc:
@@ -142,7 +142,7 @@ def build_disc(spec: FlywheelSpec) -> AnnularDisc:
 
 
 def build_transmission(spec: TransmissionSpec) -> Transmission:
-    """The :class:`~dihw.flywheel.transmission.Transmission` of ``[transmission]``."""
+    """The :class:`~dihw.flywheel.transmission.Transmission` of ``[transmission]`` (``spec``)."""
     key = "lead" if spec.kind == "ball_screw" else "pinion_diameter"
     other = "pinion_diameter" if key == "lead" else "lead"
     value = getattr(spec, key)
@@ -186,6 +186,13 @@ def _check(design: EddyDesign) -> EddyDesign:
 def parse_design(data: dict, where: str = "") -> EddyDesign:
     """Validate a design mapping (parsed TOML) into an :class:`EddyDesign`.
 
+    Parameters
+    ----------
+    data : dict
+        The parsed design file.
+    where : str
+        File name to prefix schema errors with.
+
     Raises
     ------
     InputError
@@ -195,5 +202,5 @@ def parse_design(data: dict, where: str = "") -> EddyDesign:
 
 
 def load_design(path: str | os.PathLike[str]) -> EddyDesign:
-    """Load and validate an eddy-damper design TOML file."""
+    """Load and validate the eddy-damper design TOML file at ``path``."""
     return parse_design(load_toml(path), where=str(path))

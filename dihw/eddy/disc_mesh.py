@@ -19,7 +19,7 @@ __all__ = ["footprint_distance", "mesh_disc"]
 
 
 def footprint_distance(fp: Footprint, x: float, y: float) -> float:
-    """Distance, m, from (x, y) to the footprint (0 inside); approximate for sectors."""
+    """Distance, m, from (``x``, ``y``) to footprint ``fp`` (0 inside); approximate for sectors."""
     r = math.hypot(x, y)
     if isinstance(fp, CircleFootprint):
         cx, cy = fp.xy

@@ -86,8 +86,9 @@ def pole_faces(footprint: Footprint, side: str, polarity: int, remanence: float,
 
 def thickness_mean_bz(faces: list[ChargedFace], x: np.ndarray, y: np.ndarray,
                       thickness: float, panels: int = 0) -> np.ndarray:
-    """Axial flux density averaged through the disc thickness at points ``x, y`` (m), T.
+    """Axial flux density of ``faces``, averaged through the disc ``thickness``, at ``x, y``.
 
+    Points in m, result in T.
     The z-average of the face kernel is analytic:
     (1/t) [1/√(ρ² + (−t/2 − z_f)²) − 1/√(ρ² + (t/2 − z_f)²)].
     Each face is integrated by Gauss quadrature of ``panels``² points (0: chosen
@@ -143,7 +144,10 @@ def _direct(faces: list[ChargedFace], x: np.ndarray, y: np.ndarray, thickness: f
 
 def footprint_mean_bz(faces: list[ChargedFace], footprint: Footprint, thickness: float,
                       n: int = 16) -> float:
-    """Mean over ``footprint`` of the thickness-averaged axial flux density, T."""
+    """Mean over ``footprint`` of the thickness-averaged axial field of ``faces``, T.
+
+    ``thickness`` is the disc's (m); ``n`` the Gauss order of the footprint rule.
+    """
     xq, yq, wq = footprint.quadrature(n)
     return float(thickness_mean_bz(faces, xq, yq, thickness) @ wq / wq.sum())
 
@@ -169,6 +173,19 @@ def coil_equivalent_remanence(ampere_turns: float, core_length: float, core_area
                               saturation: float) -> tuple[float, bool]:
     """Equivalent remanence, T, of a coil on a rod core, and whether the core saturated.
 
+    Parameters
+    ----------
+    ampere_turns : float
+        N·I, A (its sign sets the polarity).
+    core_length, core_area : float
+        Core length (m) and cross-section area (m²).
+    relative_permeability : float
+        Unsaturated μ_r of the core.
+    saturation : float
+        Saturation flux density of the core, T.
+
+    Notes
+    -----
     B_eq = μ0 μ_app N I / L with the rod's apparent permeability
     μ_app = μ_r / (1 + N_d (μ_r − 1)) (N_d from :func:`demagnetising_factor` of the
     equivalent spheroid, diameter 2√(A/π)); |B_eq| is capped at ``saturation``.

@@ -96,6 +96,7 @@ def two_region_fit(speed, torque, break_speed: float = 50.0,
                    max_speed: float = 100.0) -> TwoRegionFit:
     """Continuous two-slope fit through the origin with a break (default 50 rad/s).
 
+    ``speed`` in rad/s, ``torque`` in N·m; ``break_speed`` and ``max_speed`` in rad/s.
     T = c1 Ω for Ω ≤ Ω_b and c1 Ω_b + c2 (Ω − Ω_b) above, least squares over
     0 ≤ Ω ≤ ``max_speed`` (rad/s).
     """
@@ -132,26 +133,34 @@ def peak(speed, torque) -> tuple[float, float]:
 
 
 def translational_damping(c_rot: float, transmission: Transmission) -> float:
-    """Strut damping c_trans = r² c_rot, N·s/m, of a rotary damping ``c_rot`` (N·m·s/rad)."""
+    """Strut damping c_trans = r² c_rot, N·s/m, of ``c_rot`` (N·m·s/rad) via ``transmission``."""
     return float(transmission.damping(c_rot))
 
 
 def linear_velocity_range(max_speed: float, transmission: Transmission,
                           min_speed: float = 0.0) -> tuple[float, float]:
-    """Strut velocity range, m/s, that flywheel speeds min_speed–max_speed (rad/s) map to."""
+    """Strut velocity range, m/s, that flywheel speeds ``min_speed``–``max_speed`` (rad/s)
+    map to through ``transmission``."""
     return (float(transmission.strut_velocity(min_speed)),
             float(transmission.strut_velocity(max_speed)))
 
 
 def strut_curve(speed, torque, transmission: Transmission) -> tuple[np.ndarray, np.ndarray]:
-    """Strut force–velocity curve: v = Ω / r (m/s), F = r T (N)."""
+    """Strut force–velocity curve: v = Ω / r (m/s), F = r T (N).
+
+    ``speed`` (rad/s) and ``torque`` (N·m) of the flywheel; r from ``transmission``.
+    """
     s, t = _curve(speed, torque)
     return transmission.strut_velocity(s), transmission.force_from_torque(t)
 
 
 def write_strut_csv(path: str | os.PathLike[str], speed, torque,
                     transmission: Transmission) -> None:
-    """Write the strut curve as CSV with columns ``velocity_m_s,force_N`` (atomically)."""
+    """Write the strut curve as CSV with columns ``velocity_m_s,force_N`` (atomically).
+
+    ``path``: the CSV file; ``speed`` (rad/s), ``torque`` (N·m) and ``transmission`` as
+    in :func:`strut_curve`.
+    """
     v, f = strut_curve(speed, torque, transmission)
     lines = ["velocity_m_s,force_N"] + [f"{a:.10g},{b:.10g}" for a, b in zip(v, f, strict=True)]
     write_text(path, "\n".join(lines) + "\n")

@@ -70,7 +70,11 @@ def _half_angle(fp: Footprint) -> float:
 
 def resolve_footprint(spec: d.FootprintSpec, disc: AnnularDisc, part: str,
                       resolved: dict) -> tuple[str, dict]:
-    """Fill the footprint's unpublished dimensions with defaults; record them in ``resolved``."""
+    """Fill footprint ``spec``'s unpublished dimensions with defaults on ``disc``.
+
+    ``part`` ("magnets" or "coils") names the fields in errors; the dimensions used are
+    recorded in ``resolved[part]``.
+    """
     r_o = 0.5 * disc.d_o
     where = f"{part}.footprint"
     out: dict = {"shape": spec.shape, "start_angle": spec.start_angle}
@@ -145,6 +149,8 @@ def _overlap(a: Footprint, b: Footprint) -> bool:
 def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True) -> Layout:
     """Footprint regions with their flux density, all pole faces and resolved dimensions.
 
+    ``design`` is a validated design; ``quadrature`` the Gauss order of the footprint
+    means.
     ``fields=False`` only checks the geometry (flux densities are then NaN).
 
     Raises

@@ -172,7 +172,10 @@ def load_magnetic_materials(extra: str | os.PathLike[str] | None = None) -> Magn
 
 def get_magnet_material(name: str, table: MagneticMaterials | None = None,
                         field: str = "magnets.material") -> MagnetMaterial:
-    """Look up a magnet material by name; an unknown name lists the known ones."""
+    """Look up magnet material ``name`` in ``table`` (default: the bundled one).
+
+    An unknown name is an InputError on ``field`` that lists the known ones.
+    """
     table = _bundled() if table is None else table
     try:
         return table.magnets[name]
@@ -183,7 +186,10 @@ def get_magnet_material(name: str, table: MagneticMaterials | None = None,
 
 def get_core_material(name: str, table: MagneticMaterials | None = None,
                       field: str = "coils.core") -> CoreMaterial:
-    """Look up a core material by name; an unknown name lists the known ones."""
+    """Look up core material ``name`` in ``table`` (default: the bundled one).
+
+    An unknown name is an InputError on ``field`` that lists the known ones.
+    """
     table = _bundled() if table is None else table
     try:
         return table.cores[name]

@@ -91,7 +91,11 @@ def _ratio(a: float, b: float) -> float:
 
 def local_reference(footprints: tuple[Footprint, ...], bz: tuple[float, ...],
                     conductivity: float, thickness: float, panels: int = 400) -> float:
-    """c_local, N·m·s/rad: currents closing only around the circumference (see module doc)."""
+    """c_local, N·m·s/rad: currents closing only around the circumference (module doc).
+
+    ``footprints`` with uniform fields ``bz`` (T) on a disc of ``conductivity`` (S/m) and
+    ``thickness`` (m); the radial integral uses ``panels`` six-point Gauss panels.
+    """
     r_lo = min(fp.r_min for fp in footprints)
     r_hi = max(fp.r_max for fp in footprints)
     edges = np.linspace(r_lo, r_hi, panels + 1)
@@ -107,7 +111,11 @@ def local_reference(footprints: tuple[Footprint, ...], bz: tuple[float, ...],
 
 def section_reference(footprints: tuple[Footprint, ...], bz: tuple[float, ...],
                       conductivity: float, thickness: float) -> float:
-    """c_section, N·m·s/rad: the unrolled section at the centre radius (see module doc)."""
+    """c_section, N·m·s/rad: the unrolled section at the centre radius (module doc).
+
+    Arguments as in :func:`local_reference`: ``footprints``, ``bz`` (T),
+    ``conductivity`` (S/m), ``thickness`` (m).
+    """
     areas = np.array([fp.area for fp in footprints])
     b = np.asarray(bz, dtype=float)
     r_m = float(np.sum(areas * [fp.centre_radius for fp in footprints]) / areas.sum())
@@ -195,6 +203,9 @@ def field_damping(r_inner: float, r_outer: float, thickness: float, conductivity
                   order: int = 2, grading: float = 0.15) -> FieldDamping:
     """Low-speed damping of the disc under a smooth axial field ``field(x, y)`` (T).
 
+    Disc radii ``r_inner``, ``r_outer``, ``thickness`` (m) and ``conductivity`` (S/m),
+    element sizes ``h_footprint``, ``h_far`` (m) and element ``order`` as in
+    :func:`disc_plane_damping`.
     The same current-flow problem as :func:`disc_plane_damping`, with B_z evaluated at
     every quadrature point, so fringing beyond the footprints is included. The mesh is
     refined near ``footprints`` (sizes as there, growing slower: ``grading``).

@@ -56,6 +56,9 @@ def check_parameter(parameter: str, schema: type[BaseModel], base: dict,
                     overrides: dict, where: str) -> None:
     """Raise one InputError unless ``parameter`` is a field of ``schema`` the base can take.
 
+    ``base`` is the base design mapping, ``overrides`` the case's other overrides (they may
+    create the tables on the path), ``where`` the field name used in the error.
+
     Every segment of the dotted path must be a field of the (nested) schema,
     and every table on the way must exist in the base design or be set by the
     same case.

@@ -36,7 +36,10 @@ EVALUATORS: dict[str, Evaluator] = {
 
 
 def resolve(path: str, field: str = "evaluator") -> Any:
-    """Import ``"package.module:attribute"`` and return the attribute."""
+    """Import ``path`` = ``"package.module:attribute"`` and return the attribute.
+
+    ``field`` names the setting in the error if it cannot be imported.
+    """
     module, sep, attr = path.partition(":")
     if not sep or not module or not attr:
         raise InputError(field, path, "expected 'package.module:attribute'")

@@ -42,7 +42,8 @@ class StudyOutcome:
 
 
 def evaluate_case(case: Case, study_name: str) -> CaseResult:
-    """Evaluate one case with its evaluator (runs in a worker process)."""
+    """Evaluate ``case`` with its evaluator (runs in a worker process); ``study_name`` is
+    stored with the result."""
     fn = resolve(resolve_evaluator(case.evaluator).evaluate)
     start = time.perf_counter()
     out = fn(case.inputs, list(case.speeds), dict(case.fit), dict(case.options))
@@ -160,8 +161,9 @@ def _ratio_to_base(results: tuple[CaseResult, ...]) -> list[float | None]:
 
 
 def write_summary_csv(path: str | os.PathLike[str], results: tuple[CaseResult, ...]) -> None:
-    """One row per case: hash, label, every rate (units are in the rate names) and, when
-    the study has a base case with a ``c_rot`` rate, ``c_rot_ratio_to_base``."""
+    """Write ``results`` to the CSV ``path``: one row per case with hash, label, every rate
+    (units are in the rate names) and, when the study has a base case with a ``c_rot``
+    rate, ``c_rot_ratio_to_base``."""
     keys: list[str] = []
     for r in results:
         keys += [k for k in r.rates if k not in keys]
@@ -176,7 +178,7 @@ def write_summary_csv(path: str | os.PathLike[str], results: tuple[CaseResult, .
 
 def plot_summary(path: str | os.PathLike[str], results: tuple[CaseResult, ...],
                  rate: str = "c_rot", unit: str = "N·m·s/rad") -> None:
-    """Bar chart (PNG) of one rate across the cases, labelled by case."""
+    """Bar chart PNG at ``path`` of one ``rate`` (in ``unit``) across ``results``."""
     import matplotlib
 
     matplotlib.use("Agg")

@@ -115,7 +115,7 @@ def _speeds(spec: SpeedSpec, where: str) -> tuple[float, ...]:
 
 
 def load_study(path: str | os.PathLike[str]) -> Study:
-    """Load a study file and its base design (not yet expanded into cases).
+    """Load the study file at ``path`` and its base design (not yet expanded into cases).
 
     Raises
     ------
