@@ -57,8 +57,12 @@ def _serial(cases: list[Case], name: str) -> Iterator[CaseResult]:
 
 
 def _pool(cases: list[Case], name: str, workers: int) -> Iterator[CaseResult]:
-    # spawn: workers must not inherit the parent's threads (tqdm, dask) or gmsh state
-    ctx = multiprocessing.get_context("spawn")
+    # forkserver: workers are forked from a clean server process (no inherited threads
+    # from tqdm or dask, no gmsh state) that has imported the evaluator once, so a worker
+    # starts in milliseconds instead of re-importing scikit-fem and gmsh like spawn would
+    ctx = multiprocessing.get_context("forkserver")
+    modules = {resolve_evaluator(c.evaluator).evaluate.partition(":")[0] for c in cases}
+    ctx.set_forkserver_preload(sorted({"dihw.study.runner", *modules}))
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
     try:
         pending = {pool.submit(evaluate_case, c, name) for c in cases}
