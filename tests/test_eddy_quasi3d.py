@@ -121,3 +121,29 @@ def test_more_segments_add_damping_and_bad_input_is_rejected():
         disc_plane_damping(0.01, 0.073, T, SIGMA, (SectorFootprint(0.04, 0.07, 0.5),), ())
     with pytest.raises(InputError, match="r_inner < r_outer"):
         disc_plane_damping(0.08, 0.073, T, SIGMA, (SectorFootprint(0.04, 0.07, 0.5),), (1.0,))
+
+
+def test_any_axisymmetric_field_gives_half_sigma_t_rc2_integral_of_b_squared():
+    """Smooth charged-face field of a round magnet pair, fringe included.
+
+    In an infinite sheet the currents are the divergence-free part of σ v×B; in Fourier
+    space that keeps k_x²/k² of |B̂|², whose angular mean is ½ for an axisymmetric field,
+    so c = ½ σ t r_c² ∫B² dA whatever B(ρ) is (the rotation about the disc axis adds only
+    a gradient, which drives no current). ∫B² dA comes from the field on one ray.
+    """
+    from dihw.eddy.field import pole_faces, thickness_mean_bz
+    from dihw.eddy.quasi3d import field_damping
+
+    g, h, a, rc = 0.002, 0.01, 0.006, 0.25
+    fp = CircleFootprint(a, rc, 0.0)
+    faces = pole_faces(fp, "lower", 1, 1.2, h, g, T) + pole_faces(fp, "upper", 1, 1.2, h, g, T)
+    edges = np.concatenate([np.linspace(0, 3 * a, 61), np.geomspace(3 * a, 0.15, 60)[1:]])
+    x, w = np.polynomial.legendre.leggauss(8)
+    mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    rho = (mid[:, None] + half[:, None] * x).ravel()
+    b = thickness_mean_bz(faces, rc + rho, np.zeros_like(rho), T)
+    exact = 0.5 * SIGMA * T * rc**2 * 2 * math.pi * np.sum((half[:, None] * w).ravel() * rho * b**2)
+    r = field_damping(0.1, 0.4, T, SIGMA, (fp,), lambda X, Y: thickness_mean_bz(faces, X, Y, T),
+                      h_footprint=a / 8, h_far=0.03, order=2)
+    assert r.c_rot == pytest.approx(exact, rel=1e-4)  # measured 5e-6 (rims 0.15 m away)
+    assert r.c_rot == pytest.approx(r.c_rot_dissipation, rel=1e-9)
