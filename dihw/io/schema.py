@@ -26,7 +26,7 @@ class FrozenModel(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-def Quantity(dimension: str) -> Any:  # noqa: N802 - reads as a type in annotations
+def Quantity(dimension: str) -> Any:
     """Annotated float type that parses ``dimension`` quantities to SI."""
 
     def _convert(value: Any, info: ValidationInfo) -> float:
