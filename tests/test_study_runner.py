@@ -178,7 +178,9 @@ def test_process_pool_and_dask_cluster_give_identical_numbers(tmp_path, repo_roo
     assert dask.ran == 9 and numbers(dask.results) == numbers(ref.results)
     summary = (tmp_path / "dask" / "summary.csv").read_text().splitlines()
     header = summary[0].split(",")
-    assert header[:3] == ["hash", "label", "c_rot"] and "c_trans" in header
+    # units in every dimensional column header
+    assert header[:3] == ["hash", "label", "c_rot_N_m_s_rad"] and "c_trans_N_s_m" in header
+    assert "linear_velocity_max_m_s" in header and "bz_mean_T" in header
     assert len(summary) == 10
     # the low-speed model's curve is a line: both slopes of the two-region fit equal c_rot
     for r in dask.results:

@@ -14,7 +14,19 @@ from dihw.eddy.design import build_transmission, parse_design
 from dihw.eddy.fit import linear_fit, linear_velocity_range, two_region_fit
 from dihw.units import to_si
 
-__all__ = ["quasi3d_case"]
+__all__ = ["RATE_UNITS", "quasi3d_case"]
+
+#: Unit suffix of each rate in the summary CSV headers (dimensionless rates have none).
+RATE_UNITS = {
+    "c_rot": "N_m_s_rad",
+    "c_rot_low": "N_m_s_rad",
+    "c_rot_high": "N_m_s_rad",
+    "c_rot_segments": "N_m_s_rad",
+    "c_trans": "N_s_m",
+    "c_rot_uniform": "N_m_s_rad",
+    "c_local": "N_m_s_rad",
+    "c_section": "N_m_s_rad",
+}
 
 
 def quasi3d_case(inputs: dict, speeds: list[float], fit: dict[str, Any],

@@ -21,17 +21,22 @@ __all__ = ["EVALUATORS", "Evaluator", "resolve", "resolve_evaluator"]
 
 @dataclass(frozen=True)
 class Evaluator:
-    """Import paths of a case evaluator's three parts."""
+    """Import paths of a case evaluator's parts.
+
+    ``units`` (optional) names a dict {rate: unit suffix} used for the summary CSV
+    headers, e.g. ``{"c_rot": "N_m_s_rad"}`` gives the column ``c_rot_N_m_s_rad``.
+    """
 
     evaluate: str
     validate: str
     schema: str
+    units: str | None = None
 
 
 #: Registered evaluators. Add one by assigning ``EVALUATORS["name"] = Evaluator(...)``.
 EVALUATORS: dict[str, Evaluator] = {
     "quasi3d": Evaluator("dihw.eddy.study_case:quasi3d_case", "dihw.eddy.design:parse_design",
-                         "dihw.eddy.design:EddyDesign"),
+                         "dihw.eddy.design:EddyDesign", "dihw.eddy.study_case:RATE_UNITS"),
 }
 
 
@@ -55,6 +60,6 @@ def resolve_evaluator(name: str) -> Evaluator:
         return EVALUATORS[name]
     if ":" in name:
         base = EVALUATORS["quasi3d"]
-        return Evaluator(name, base.validate, base.schema)
+        return Evaluator(name, base.validate, base.schema, base.units)
     raise InputError("study.evaluator", name,
                      f"unknown; registered: {sorted(EVALUATORS)} (or give 'module:function')")

@@ -141,7 +141,9 @@ def run_study(study: Study, out_dir: str | os.PathLike[str], workers: int | None
                 stream.close()  # cancels what is still queued (Ctrl-C, errors)
         stored = {r.hash: r for r in store.results()}
         results = tuple(stored[c.hash] for c in cases if c.hash in stored)
-    write_summary_csv(out_dir / "summary.csv", results)
+    ev = resolve_evaluator(study.spec.study.evaluator)
+    units = resolve(ev.units, "study.evaluator") if ev.units else {}
+    write_summary_csv(out_dir / "summary.csv", results, units)
     if plot and results:
         plot_summary(out_dir / "summary.png", results)
     return StudyOutcome(len(cases), skipped, ran, out_dir / "results.sqlite", results)
@@ -164,15 +166,19 @@ def _ratio_to_base(results: tuple[CaseResult, ...]) -> list[float | None]:
     return [r.rates["c_rot"] / ref if "c_rot" in r.rates else None for r in results]
 
 
-def write_summary_csv(path: str | os.PathLike[str], results: tuple[CaseResult, ...]) -> None:
+def write_summary_csv(path: str | os.PathLike[str], results: tuple[CaseResult, ...],
+                      units: dict[str, str] | None = None) -> None:
     """Write ``results`` to the CSV ``path``: one row per case with hash, label, every rate
     (units are in the rate names) and, when the study has a base case with a ``c_rot``
-    rate, ``c_rot_ratio_to_base``."""
+    rate, ``c_rot_ratio_to_base``. ``units`` maps a rate to the unit suffix of its column
+    header (``c_rot`` → ``c_rot_N_m_s_rad``); rates without one are dimensionless."""
     keys: list[str] = []
     for r in results:
         keys += [k for k in r.rates if k not in keys]
     ratios = _ratio_to_base(results)
-    lines = [",".join(["hash", "label", *keys, "c_rot_ratio_to_base", "elapsed_s"])]
+    units = units or {}
+    names = [f"{k}_{units[k]}" if units.get(k) else k for k in keys]
+    lines = [",".join(["hash", "label", *names, "c_rot_ratio_to_base", "elapsed_s"])]
     for r, ratio in zip(results, ratios, strict=True):
         row = [r.hash, _fmt(r.label), *(_fmt(r.rates.get(k)) for k in keys), _fmt(ratio),
                f"{r.elapsed_s:.4g}"]
@@ -188,7 +194,7 @@ def plot_summary(path: str | os.PathLike[str], results: tuple[CaseResult, ...],
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = [(r.label, r.rates.get(rate)) for r in results if r.rates.get(rate) is not None]
+    rows = [(r.label, r.rates[rate]) for r in results if r.rates.get(rate) is not None]
     fig, ax = plt.subplots(figsize=(8, 0.32 * len(rows) + 1.2))
     ax.barh([lab[:48] for lab, _ in rows], [v for _, v in rows])
     ax.invert_yaxis()
