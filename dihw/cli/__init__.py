@@ -25,10 +25,11 @@ def cli() -> None:
 
 
 def _register() -> None:
-    from dihw.cli import fem, flywheel, rig, vehicle
+    from dihw.cli import eddy, fem, flywheel, rig, vehicle
 
     cli.add_command(flywheel.group)
     cli.add_command(fem.group)
+    cli.add_command(eddy.group)
     cli.add_command(rig.group)
     cli.add_command(vehicle.group)
 
