@@ -35,6 +35,8 @@ from typing import Any
 import numpy as np
 
 from dihw.errors import InputError
+from dihw.vehicle.dp5 import DP5_C, dp5_step
+from dihw.vehicle.full_car_roads import TrackRoad
 
 __all__ = [
     "CORNERS",
@@ -55,48 +57,6 @@ __all__ = [
 #: Wheel order used by every per-corner array.
 CORNERS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
 GRAVITY = 9.80665  # m/s²
-
-# Dormand–Prince 5(4) tableau; only the fifth-order solution is used (fixed step).
-_DP_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0)
-_DP_A = (
-    (),
-    (1 / 5,),
-    (3 / 40, 9 / 40),
-    (44 / 45, -56 / 15, 32 / 9),
-    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
-    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
-)
-_DP_B = (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84)
-
-
-def dp5_step(f: Callable[[float, np.ndarray], np.ndarray], t: float, x: np.ndarray, h: float,
-             k1: np.ndarray | None = None) -> np.ndarray:
-    """One fixed Dormand–Prince fifth-order step of ẋ = f(t, x).
-
-    Parameters
-    ----------
-    f : callable
-        Right-hand side, ``f(t, x)`` with x of any shape.
-    t : float
-        Time at the start of the step, s.
-    x : numpy.ndarray
-        State at ``t``.
-    h : float
-        Step, s.
-    k1 : numpy.ndarray, optional
-        ``f(t, x)`` if the caller already has it.
-
-    Returns
-    -------
-    numpy.ndarray
-        The state at ``t + h``.
-    """
-    ks = [f(t, x) if k1 is None else k1]
-    for ci, row in zip(_DP_C[1:], _DP_A[1:], strict=True):
-        xi = x + h * sum(a * k for a, k in zip(row, ks, strict=False))
-        ks.append(f(t + ci * h, xi))
-    return x + h * sum(bi * k for bi, k in zip(_DP_B, ks, strict=True) if bi != 0.0)
-
 
 def _check(name: str, value: Any, *, positive: bool | None = True) -> np.ndarray:
     """Finite array; ``positive`` True: > 0, False: ≥ 0, None: any sign."""
@@ -327,19 +287,25 @@ class CornerState:
 Controller = Callable[[float, CornerState], tuple[Any, Any]]
 
 
-def road_function(road: Any, n_samples: int, dt: float) -> Callable[[float], np.ndarray]:
+def road_function(road: Any, n_samples: int, dt: float,
+                  wheelbase: float | None = None) -> Callable[[float], np.ndarray]:
     """Turn a road input into z_g(t) -> (n_batch, 4) heights, m.
 
     Parameters
     ----------
-    road : None, callable or array_like
-        ``None`` (flat), a callable ``t -> (4,) or (n_batch, 4)``, or heights
-        sampled at the simulation step, shape (n, 4) or (n_batch, n, 4), row j
-        at t = j dt (linear in between); n must be at least ``n_samples``.
+    road : None, TrackRoad, callable or array_like
+        ``None`` (flat), a :class:`~dihw.vehicle.full_car_roads.TrackRoad`
+        (two road profiles at a speed, rear wheels delayed by wheelbase/speed),
+        a callable ``t -> (4,) or (n_batch, 4)``, or heights sampled at the
+        simulation step, shape (n, 4) or (n_batch, n, 4), row j at t = j dt
+        (linear in between); n must be at least ``n_samples``. Wheels are
+        always the last axis, order FL, FR, RL, RR.
     n_samples : int
         Number of output samples (steps + 1).
     dt : float
         Step, s.
+    wheelbase : float, optional
+        Front-to-rear axle distance, m; needed for a ``TrackRoad``.
 
     Returns
     -------
@@ -348,6 +314,11 @@ def road_function(road: Any, n_samples: int, dt: float) -> Callable[[float], np.
     """
     if road is None:
         return lambda t: np.zeros((1, 4))
+    if isinstance(road, TrackRoad):
+        if wheelbase is None:
+            raise InputError("wheelbase", None, "a TrackRoad needs the car's wheelbase")
+        road.heights(np.array([0.0, (n_samples - 1) * dt]), wheelbase)  # covers the run?
+        return lambda t: road.heights(t, wheelbase)[None]
     if callable(road):
         def call(t: float) -> np.ndarray:
             z = np.asarray(road(t), dtype=float)
@@ -484,8 +455,10 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     ----------
     car : FullCar
         The car.
-    road : None, callable or array_like
-        Road heights under FL, FR, RL, RR, m (see :func:`road_function`).
+    road : None, TrackRoad, callable or array_like
+        Road heights under FL, FR, RL, RR, m (see :func:`road_function`). A
+        :class:`~dihw.vehicle.full_car_roads.TrackRoad` is evaluated exactly
+        at every solver stage; sampled arrays are linear between samples.
     duration : float
         Simulated time, s.
     dt : float
@@ -518,9 +491,14 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         if arr.ndim == 0 or arr.shape[-1] != 4 or arr.ndim > 2:
             raise InputError(name, arr.tolist(), "expected shape (4,) or (n_batch, 4)")
     n = n_steps + 1
-    zg = road_function(road, n, dt)
-    z0 = zg(0.0)
-    n_batch = _batch_size(c_des, b_des, x0, z0 if z0.shape[0] > 1 else None)
+    zg = road_function(road, n, dt, car.wheelbase)
+    if isinstance(road, TrackRoad):  # exact heights at every DP5 stage, (n - 1, 6, 1, 4)
+        stage_z = road.stage_heights(car.wheelbase, dt, n_steps)[:, :, None, :]
+        samples = np.concatenate([stage_z[:, 0], stage_z[-1:, -1]])
+    else:
+        stage_z = None
+        samples = np.stack([zg(j * dt) for j in range(n)])  # (n, 1 or n_batch, 4)
+    n_batch = _batch_size(c_des, b_des, x0, samples[0] if samples.shape[1] > 1 else None)
     x = np.zeros((n_batch, 14)) if x0 is None else np.broadcast_to(
         _check("x0", x0, positive=None), (n_batch, 14)).copy()
 
@@ -540,20 +518,24 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
 
     op = operator(b_now)
 
-    def rhs(t: float, xs: np.ndarray) -> np.ndarray:
+    def rhs_at(z: np.ndarray, xs: np.ndarray) -> np.ndarray:
         q, qd = xs[:, :7], xs[:, 7:]
-        z = np.broadcast_to(zg(t), (n_batch, 4))
-        stacked = np.concatenate([q, z, c_now * (qd @ s_t)], axis=1)
+        stacked = np.concatenate([q, np.broadcast_to(z, (n_batch, 4)), c_now * (qd @ s_t)],
+                                 axis=1)
         return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
+
+    def stage_road(j: int, i: int) -> np.ndarray:
+        return zg((j + DP5_C[i]) * dt) if stage_z is None else stage_z[j, i]
 
     if method not in ("dp5", "adaptive"):
         raise InputError("method", method, "expected 'dp5' or 'adaptive'")
     if method == "adaptive":
         if controller is not None:
             raise InputError("method", method, "a per-step controller needs method='dp5'")
-        return _run_adaptive(car, rhs, c_now, b_now, x, zg, n, dt, rtol)
+        return _run_adaptive(car, lambda t, xs: rhs_at(zg(t), xs), c_now, b_now, x, zg, n, dt,
+                             rtol)
     if controller is None and not callable(road):
-        return _run_linear_map(car, op, c_now, b_now, x, zg, n, dt)
+        return _run_linear_map(car, op, c_now, b_now, x, samples, stage_z, dt)
 
     # time-major buffers: each sample is one contiguous write
     out_x = np.empty((n, n_batch, 14))
@@ -564,14 +546,14 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     wheel_acc_prev = np.zeros((n_batch, 4))
     for j in range(n):
         t = j * dt
+        z_now = np.broadcast_to(samples[j], (n_batch, 4))
         if controller is not None:
             q, qd = x[:, :7], x[:, 7:]
             zs, zsd = q[:, :3] @ geo.T, qd[:, :3] @ geo.T
             state = CornerState(rel_disp=q[:, 3:] - zs, rel_vel=qd[:, 3:] - zsd,
                                 rel_acc=wheel_acc_prev - body_acc_prev, body_vel=zsd,
                                 wheel_vel=qd[:, 3:], body_disp=zs, wheel_disp=q[:, 3:],
-                                body_acc=body_acc_prev, wheel_acc=wheel_acc_prev,
-                                road=np.broadcast_to(zg(t), (n_batch, 4)))
+                                body_acc=body_acc_prev, wheel_acc=wheel_acc_prev, road=z_now)
             cc, bb = controller(t, state)
             cc = np.broadcast_to(np.asarray(cc, dtype=float), (n_batch, 4))
             bb = np.broadcast_to(np.asarray(bb, dtype=float), (n_batch, 4))
@@ -582,13 +564,15 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
             if not np.array_equal(bb, b_now):
                 b_now = bb.copy()
                 op = operator(b_now)
-        k1 = rhs(t, x)
+        k1 = rhs_at(z_now, x)
         out_x[j], out_a[j], out_c[j], out_b[j] = x, k1[:, 7:], c_now, b_now
         body_acc_prev, wheel_acc_prev = k1[:, 7:10] @ geo.T, k1[:, 10:]
         if j < n - 1:
-            x = dp5_step(rhs, t, x, dt, k1)
+            # stage 0 is the sample itself: reuse k1
+            x = dp5_step(lambda i, xs, j=j, k1=k1: k1 if i == 0 else rhs_at(stage_road(j, i), xs),
+                         x, dt)
     t_grid = np.arange(n) * dt
-    road_hist = np.stack([np.broadcast_to(zg(t), (n_batch, 4)) for t in t_grid], axis=1)
+    road_hist = np.broadcast_to(samples, (n, n_batch, 4)).transpose(1, 0, 2)
     out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
     return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
                          road=road_hist, c=out_c.transpose(1, 0, 2),
@@ -625,15 +609,17 @@ def _apply_over_time(mat: np.ndarray, series: np.ndarray) -> np.ndarray:
 
 
 def _run_linear_map(car: FullCar, op: np.ndarray, c: np.ndarray, b: np.ndarray, x: np.ndarray,
-                    zg: Callable[[float], np.ndarray], n: int, dt: float) -> FullCarResult:
-    """Passive model on a sampled road: the DP5 step as one linear map, then a recurrence.
+                    samples: np.ndarray, stage_z: np.ndarray | None, dt: float) -> FullCarResult:
+    """Passive model: the DP5 step as one linear map, then a recurrence.
 
-    With constant c, b and the road linear between samples, a Dormand–Prince
-    step is exactly linear in (x_k, z_g,k, z_g,k+1): x_k+1 = Φ x_k + Γ₀ u_k + Γ₁ u_k+1.
-    Building Φ, Γ₀, Γ₁ once from the same tableau gives the generic path's
-    answer (to round-off) at one small matrix product per step.
+    With constant c and b a Dormand–Prince step is exactly linear in the
+    state and the six stage inputs: x_k+1 = Φ x_k + Σ_i Γ_i u(t_k + c_i dt).
+    Φ and Γ_i come from :func:`~dihw.vehicle.dp5.dp5_step` itself, so this is
+    the generic path's answer (to round-off) at one small product per step.
+    For sampled roads (linear between samples) the stage inputs collapse to
+    Γ₀ z_k + Γ₁ z_k+1 with Γ₀ = Σ (1 − c_i) Γ_i and Γ₁ = Σ c_i Γ_i.
     """
-    n_batch = x.shape[0]
+    n_batch, n = x.shape[0], samples.shape[0]
     s_map = car.deflection_map
     a = np.zeros((n_batch, 14, 14))
     a[:, :7, 7:] = np.eye(7)
@@ -641,26 +627,24 @@ def _run_linear_map(car: FullCar, op: np.ndarray, c: np.ndarray, b: np.ndarray, 
     a[:, 7:, 7:] = op[:, :, 11:] @ (c[:, :, None] * s_map)
     bu = np.zeros((n_batch, 14, 4))
     bu[:, 7:] = op[:, :, 7:11]
-    ident = np.concatenate([np.eye(14), np.zeros((14, 8))], axis=1)
-    ks: list[np.ndarray] = []
-    for ci, row in zip(_DP_C, _DP_A, strict=True):
-        xi = ident + dt * sum(aij * kj for aij, kj in zip(row, ks, strict=False))
-        ui = np.concatenate([np.zeros((4, 14)), (1 - ci) * np.eye(4), ci * np.eye(4)], axis=1)
-        ks.append(a @ xi + bu @ ui)
-    step = ident + dt * sum(bi * k for bi, k in zip(_DP_B, ks, strict=True))
-    phi, gam0, gam1 = step[:, :, :14], step[:, :, 14:18], step[:, :, 18:]
-    t_grid = np.arange(n) * dt
-    road = np.stack([zg(t) for t in t_grid])  # (n, 1 or n_batch, 4)
-    forcing = _apply_over_time(gam0, road[:-1]) + _apply_over_time(gam1, road[1:])
+    phi = dp5_step(lambda _i, m: a @ m, np.broadcast_to(np.eye(14), a.shape), dt)
+    gam = [dp5_step(lambda i, m, k=k: a @ m + (bu if i == k else 0.0), np.zeros(bu.shape), dt)
+           for k in range(6)]
+    if stage_z is None:
+        gam0 = sum((1.0 - ci) * g for ci, g in zip(DP5_C, gam, strict=True))
+        gam1 = sum(ci * g for ci, g in zip(DP5_C, gam, strict=True))
+        forcing = _apply_over_time(gam0, samples[:-1]) + _apply_over_time(gam1, samples[1:])
+    else:
+        forcing = sum(_apply_over_time(g, stage_z[:, i]) for i, g in enumerate(gam))
     out_x = np.empty((n, n_batch, 14))
     out_x[0] = x
     for j in range(n - 1):
         x = np.einsum("bij,bj->bi", phi, x) + forcing[j]
         out_x[j + 1] = x
-    out_a = _apply_over_time(a[:, 7:], out_x) + _apply_over_time(bu[:, 7:], road)
+    out_a = _apply_over_time(a[:, 7:], out_x) + _apply_over_time(bu[:, 7:], samples)
     out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
-    return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
-                         road=np.broadcast_to(road.transpose(1, 0, 2), (n_batch, n, 4)),
+    return FullCarResult(t=np.arange(n) * dt, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
+                         road=np.broadcast_to(samples.transpose(1, 0, 2), (n_batch, n, 4)),
                          c=np.broadcast_to(c[:, None, :], (n_batch, n, 4)),
                          b=np.broadcast_to(b[:, None, :], (n_batch, n, 4)), car=car)
 

@@ -37,12 +37,12 @@ from typing import Any
 import numpy as np
 
 from dihw.errors import InputError, SolverError
+from dihw.vehicle.dp5 import DP5_C, dp5_step
 from dihw.vehicle.full_car import (
     GRAVITY,
     Controller,
     CornerState,
     FullCar,
-    dp5_step,
     road_function,
 )
 from dihw.vehicle.tyre import MagicFormulaTyre
@@ -312,8 +312,9 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
         Hold u constant (a drive force at the ground) instead of coasting.
     slip_ratio : callable, optional
         ``slip_ratio(t)`` -> imposed longitudinal slip per corner, (4,) or (n_batch, 4).
-    road : None, callable or array_like
-        Road heights under the wheels, as for the ride model, m.
+    road : None, TrackRoad, callable or array_like
+        Road heights under the wheels, as for the ride model, m (see
+        :func:`~dihw.vehicle.full_car.road_function`).
     controller : callable, optional
         Per-corner ``controller(t, CornerState) -> (c, b)``, the same hook as
         :func:`~dihw.vehicle.full_car.simulate_full_car`: held over each step,
@@ -331,7 +332,7 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
     if abs(n_steps * dt - duration) > 1e-9 * max(duration, 1.0):
         raise InputError("duration", duration, f"must be a positive multiple of dt = {dt:g} s")
     n = n_steps + 1
-    zg = road_function(road, n, dt)
+    zg = road_function(road, n, dt, car.wheelbase)
     n_batch = max(int(np.size(steer(0.0))), zg(0.0).shape[0])
     c_now = np.broadcast_to(car.c, (n_batch, 4))
     b_now = np.broadcast_to(car.b, (n_batch, 4))
@@ -378,7 +379,9 @@ def simulate_handling(car: FullCar, steer: Callable[[float], Any], speed: float,
         if not np.all(np.isfinite(xs)):
             raise SolverError(f"the handling simulation diverged at t = {t:g} s")
         if j < n - 1:
-            xs = dp5_step(rhs, t, xs, dt, k1)
+            # stage 0 is the sample itself: reuse k1
+            xs = dp5_step(lambda i, x, t=t, k1=k1: k1 if i == 0 else rhs(t + DP5_C[i] * dt, x),
+                          xs, dt)
     return HandlingResult(t=np.arange(n) * dt, position=out[..., :3], q=out[..., 3:10],
                           w=out[..., 10:], wd=out_wd, steer=out_steer, **tyre_hist)
 

@@ -1,0 +1,181 @@
+"""Road profiles of :mod:`dihw.vehicle.roads` under the four wheels of the full car.
+
+A :class:`TrackRoad` is a left and a right track driven over at a constant
+speed V: the front wheels are at x = V t, the rear ones at x = V t − L, so
+they see the front wheels' road L/V later (L = l_f + l_r, the car's
+wheelbase). The full-car models take per-wheel heights with the wheels on
+the *last* axis, (..., 4) in the order FL, FR, RL, RR, while
+:func:`dihw.vehicle.roads.wheel_inputs` puts them first, (4, ...):
+:func:`wheels_last` is the one place where that axis is moved.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.units import to_si
+from dihw.vehicle.dp5 import DP5_C
+from dihw.vehicle.roads import Road, StepRoad, track_pair, wheel_inputs, wheel_stage_inputs
+
+__all__ = ["ROAD_TYPES", "TrackRoad", "track_road", "wheels_last"]
+
+#: Road types :func:`track_road` builds (profiles of :func:`dihw.vehicle.design_file.build_road`).
+ROAD_TYPES = ("step", "bump", "pothole", "iso", "noise")
+_RANDOM = ("iso", "noise")
+
+
+def wheels_last(heights: Any) -> np.ndarray:
+    """Move the wheel axis of roads' (4, ...) heights to the end, (..., 4), m.
+
+    Parameters
+    ----------
+    heights : array_like
+        Heights with the wheels (FL, FR, RL, RR) first, as
+        :func:`~dihw.vehicle.roads.wheel_inputs` returns them, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        The same heights with the wheels last, the full car's convention, m.
+    """
+    heights = np.asarray(heights, dtype=float)
+    if heights.ndim == 0 or heights.shape[0] != 4:
+        raise InputError("heights", f"array of shape {heights.shape}",
+                         "expected the wheels first, (4, ...)")
+    return np.moveaxis(heights, 0, -1)
+
+
+@dataclass(frozen=True)
+class TrackRoad:
+    """Left and right road tracks driven over at a constant speed (rear wheels delayed L/V).
+
+    Parameters
+    ----------
+    left : Road
+        Profile under the left wheels (FL, RL), z_g(x) in m.
+    right : Road
+        Profile under the right wheels (FR, RR), z_g(x) in m.
+    speed : float
+        Forward speed V, m/s (> 0).
+    """
+
+    left: Road
+    right: Road
+    speed: float = 20.0
+
+    def __post_init__(self) -> None:
+        for name in ("left", "right"):
+            if not isinstance(getattr(self, name), Road):
+                raise InputError(f"road.{name}", type(getattr(self, name)).__name__,
+                                 "expected a dihw.vehicle.roads.Road")
+        if not (isinstance(self.speed, int | float) and np.isfinite(self.speed)
+                and self.speed > 0):
+            raise InputError("road.speed", self.speed, "must be a positive speed in m/s")
+
+    def heights(self, t: Any, wheelbase: float) -> np.ndarray:
+        """Heights under FL, FR, RL, RR at times ``t`` (s), shape (*t.shape, 4), m.
+
+        Parameters
+        ----------
+        t : array_like
+            Times, s, any shape.
+        wheelbase : float
+            Front-to-rear axle distance L, m: the rear wheels lag by L/V.
+
+        Returns
+        -------
+        numpy.ndarray
+            Heights, m, wheels last.
+        """
+        return wheels_last(wheel_inputs(self.left, self.right, t, self.speed, wheelbase))
+
+    def stage_heights(self, wheelbase: float, dt: float, steps: int) -> np.ndarray:
+        """Heights at the Dormand–Prince stage times t_j + c_i dt, (steps, 6, 4), m.
+
+        Parameters
+        ----------
+        wheelbase : float
+            Front-to-rear axle distance L, m.
+        dt : float
+            Step, s.
+        steps : int
+            Number of steps j = 0 .. steps − 1.
+
+        Returns
+        -------
+        numpy.ndarray
+            Heights, m: [j, i, wheel] at t = (j + c_i) dt, c_i the DP5 stage fractions.
+        """
+        return wheels_last(wheel_stage_inputs(self.left, self.right, speed=self.speed,
+                                              wheelbase=wheelbase, dt=dt, steps=steps,
+                                              stage_fractions=DP5_C))
+
+
+def track_road(spec: Mapping[str, Any], *, duration: float = 5.0) -> TrackRoad:
+    """A :class:`TrackRoad` from a road mapping (the ``--road``/``--road-param`` form).
+
+    ``type`` is one of :data:`ROAD_TYPES`; the profile keys are those of
+    :func:`dihw.vehicle.design_file.build_road` (step: height, position;
+    bump: height, length, position; pothole: depth, length, position; iso:
+    class, convention, seed, count, n_min, n_max; noise: class, convention,
+    seed, n_c, dx, length), plus:
+
+    * ``speed``: forward speed, m/s (default 20; a unit string is accepted);
+    * ``correlation`` (iso, noise): coherence of the left and right tracks in
+      [0, 1] (default 0, independent; 1 is the same profile on both);
+    * ``track`` (step, bump, pothole): ``both`` (default), ``left`` or
+      ``right``, the side that carries the obstacle (the other one is flat).
+
+    Parameters
+    ----------
+    spec : mapping
+        The road mapping; values SI numbers or unit strings.
+    duration : float
+        Simulated time, s; only sets the default length of a noise road.
+
+    Returns
+    -------
+    TrackRoad
+        The two tracks and the speed.
+
+    Raises
+    ------
+    InputError
+        For an unknown type or key, or a bad value.
+    """
+    from dihw.vehicle.design_file import build_road
+
+    spec = dict(spec)
+    kind = spec.pop("type", "step")
+    if kind not in ROAD_TYPES:
+        raise InputError("road.type", kind, f"expected one of {list(ROAD_TYPES)}")
+    speed = to_si(spec.pop("speed", 20.0), "velocity", "road.speed")
+    if kind in _RANDOM:
+        if "track" in spec:
+            raise InputError("road.track", spec["track"], f"only for step, bump and pothole "
+                             f"roads; a {kind} road has two tracks (use correlation)")
+        try:
+            correlation = float(spec.pop("correlation", 0.0))
+            seed = int(spec.pop("seed", 0))
+        except (TypeError, ValueError) as exc:
+            raise InputError("road", spec, f"correlation and seed must be numbers ({exc})") \
+                from None
+        left, right = track_pair(lambda s: build_road({"type": kind, **spec, "seed": s},
+                                                      speed=speed, duration=duration),
+                                 correlation, seed)
+        return TrackRoad(left, right, speed)
+    if "correlation" in spec:
+        raise InputError("road.correlation", spec["correlation"],
+                         f"only for iso and noise roads; a {kind} road uses track=both|left|right")
+    side = spec.pop("track", "both")
+    if side not in ("both", "left", "right"):
+        raise InputError("road.track", side, "expected 'both', 'left' or 'right'")
+    profile = build_road({"type": kind, **spec}, speed=speed, duration=duration)
+    flat = StepRoad(height=0.0)
+    return TrackRoad(flat if side == "right" else profile, flat if side == "left" else profile,
+                     speed)
