@@ -22,11 +22,20 @@ from dihw.units import to_si
 from dihw.vehicle.dp5 import DP5_C
 from dihw.vehicle.roads import Road, StepRoad, track_pair, wheel_inputs, wheel_stage_inputs
 
-__all__ = ["ROAD_TYPES", "TrackRoad", "track_road", "wheels_last"]
+__all__ = ["INPUT_TYPES", "ROAD_TYPES", "WHEEL_SETS", "TrackRoad", "road_input", "track_road",
+           "wheels_last"]
 
 #: Road types :func:`track_road` builds (profiles of :func:`dihw.vehicle.design_file.build_road`).
 ROAD_TYPES = ("step", "bump", "pothole", "iso", "noise")
 _RANDOM = ("iso", "noise")
+#: Inputs :func:`road_input` builds: time-based step or sine on some wheels, or a profile road.
+INPUT_TYPES = ("step", "sine", "bump", "pothole", "iso", "noise")
+#: Named sets of wheels (indices into FL, FR, RL, RR) for the time-based inputs.
+WHEEL_SETS: dict[str, list[int]] = {
+    "all": [0, 1, 2, 3], "front": [0, 1], "rear": [2, 3], "left": [0, 2], "right": [1, 3],
+    "warp": [0, 3], "FL": [0], "FR": [1], "RL": [2], "RR": [3]}
+_WHEEL_INPUT_KEYS = {"step": {"height": "length", "t_start": "time"},
+                     "sine": {"height": "length", "t_start": "time", "frequency": "frequency"}}
 
 
 def wheels_last(heights: Any) -> np.ndarray:
@@ -179,3 +188,67 @@ def track_road(spec: Mapping[str, Any], *, duration: float = 5.0) -> TrackRoad:
     flat = StepRoad(height=0.0)
     return TrackRoad(flat if side == "right" else profile, flat if side == "left" else profile,
                      speed)
+
+
+def road_input(kind: str, params: Mapping[str, Any] | None = None, *, duration: float,
+               dt: float) -> np.ndarray | TrackRoad:
+    """Full-car road input by name: what ``dihw vehicle fullcar --road`` builds.
+
+    ``step`` and ``sine`` are time histories applied to a set of wheels
+    (``wheels``, a key of :data:`WHEEL_SETS`, default "FL"; ``height`` m,
+    default 0.1; ``t_start`` s, default 0; ``frequency`` Hz for the sine,
+    default 1): the step is z_g = height for t >= t_start, the sine
+    height · sin(2π f (t − t_start)) after t_start; there is no rear delay.
+    ``bump``, ``pothole``, ``iso`` and ``noise`` are road profiles under
+    both tracks driven at a speed, built by :func:`track_road` (keys there).
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`INPUT_TYPES`.
+    params : mapping, optional
+        The input's keys, SI numbers or unit strings.
+    duration : float
+        Simulated time, s (> 0).
+    dt : float
+        Step, s (> 0): the sampling of the step and sine histories.
+
+    Returns
+    -------
+    numpy.ndarray or TrackRoad
+        Heights (n, 4), m, sampled at ``dt`` (step, sine), or the two tracks.
+
+    Raises
+    ------
+    InputError
+        For an unknown kind, key, wheel set or bad value.
+    """
+    if kind not in INPUT_TYPES:
+        raise InputError("road", kind, f"expected one of {list(INPUT_TYPES)}")
+    params = dict(params or {})
+    if kind not in _WHEEL_INPUT_KEYS:
+        return track_road({"type": kind, **params}, duration=duration)
+    if not (dt > 0 and duration > 0):
+        raise InputError("duration", duration, "duration and dt must be positive")
+    wheels = params.pop("wheels", "FL")
+    if wheels not in WHEEL_SETS:
+        raise InputError("road.wheels", wheels, f"expected one of {list(WHEEL_SETS)}")
+    keys = _WHEEL_INPUT_KEYS[kind]
+    values = {"height": 0.1, "t_start": 0.0, "frequency": 1.0}
+    for key, value in params.items():
+        if key not in keys:
+            raise InputError(f"road.{key}", value, f"unknown for a {kind} input; expected "
+                             f"{sorted([*keys, 'wheels'])}")
+        values[key] = to_si(value, keys[key], f"road.{key}")
+    t = np.arange(round(duration / dt) + 1) * dt
+    after = t >= values["t_start"]
+    if kind == "step":
+        profile = np.where(after, values["height"], 0.0)
+    else:
+        if not values["frequency"] > 0:
+            raise InputError("road.frequency", values["frequency"], "must be positive (Hz)")
+        phase = 2 * np.pi * values["frequency"] * (t - values["t_start"])
+        profile = np.where(after, values["height"] * np.sin(phase), 0.0)
+    road = np.zeros((t.size, 4))
+    road[:, WHEEL_SETS[wheels]] = profile[:, None]
+    return road
