@@ -17,9 +17,15 @@ Conventions that reproduce the source study's published step results
   2 %-band crossings, a parabola at the peak); the 2 % band is relative to the
   step height.
 
-The full-car and handling models (``full_car``, ``handling``, ``tyre``) live
-in their own modules and use :func:`~dihw.vehicle.roads.wheel_inputs` for
-per-wheel road arrays.
+The full-car and handling models (``full_car`` and its ``full_car_*``
+modules, ``handling``, ``tyre``) live in their own modules. They run the
+quarter-car control laws on each corner
+(:func:`~dihw.vehicle.full_car_control.corner_controller`) and drive over the
+roads of :mod:`~dihw.vehicle.roads` as two tracks with the rear wheels delayed
+by wheelbase/speed (:class:`~dihw.vehicle.full_car_roads.TrackRoad`); their
+per-wheel arrays put the wheels last, (..., 4), and
+:func:`~dihw.vehicle.full_car_roads.wheels_last` is the one conversion from
+:func:`~dihw.vehicle.roads.wheel_inputs`' (4, ...).
 """
 
 from dihw.vehicle.controllers import CONTROLLERS, make_controller

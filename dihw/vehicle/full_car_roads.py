@@ -11,7 +11,8 @@ the *last* axis, (..., 4) in the order FL, FR, RL, RR, while
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,8 +23,8 @@ from dihw.units import to_si
 from dihw.vehicle.dp5 import DP5_C
 from dihw.vehicle.roads import Road, StepRoad, track_pair, wheel_inputs, wheel_stage_inputs
 
-__all__ = ["INPUT_TYPES", "ROAD_TYPES", "WHEEL_SETS", "TrackRoad", "road_input", "track_road",
-           "wheels_last"]
+__all__ = ["INPUT_TYPES", "ROAD_TYPES", "WHEEL_SETS", "TrackRoad", "road_function", "road_input",
+           "track_road", "wheels_last"]
 
 #: Road types :func:`track_road` builds (profiles of :func:`dihw.vehicle.design_file.build_road`).
 ROAD_TYPES = ("step", "bump", "pothole", "iso", "noise")
@@ -252,3 +253,69 @@ def road_input(kind: str, params: Mapping[str, Any] | None = None, *, duration: 
     road = np.zeros((t.size, 4))
     road[:, WHEEL_SETS[wheels]] = profile[:, None]
     return road
+
+
+def road_function(road: Any, n_samples: int, dt: float,
+                  wheelbase: float | None = None) -> Callable[[float], np.ndarray]:
+    """Turn a road input into z_g(t) -> (n_batch, 4) heights, m.
+
+    Parameters
+    ----------
+    road : None, TrackRoad, callable or array_like
+        ``None`` (flat), a :class:`~dihw.vehicle.full_car_roads.TrackRoad`
+        (two road profiles at a speed, rear wheels delayed by wheelbase/speed),
+        a callable ``t -> (4,) or (n_batch, 4)``, or heights sampled at the
+        simulation step, shape (n, 4) or (n_batch, n, 4), row j at t = j dt
+        (linear in between); n must be at least ``n_samples``. Wheels are
+        always the last axis, order FL, FR, RL, RR.
+    n_samples : int
+        Number of output samples (steps + 1).
+    dt : float
+        Step, s.
+    wheelbase : float, optional
+        Front-to-rear axle distance, m; needed for a ``TrackRoad``.
+
+    Returns
+    -------
+    callable
+        ``z_g(t)``, heights (1 or n_batch, 4), m.
+    """
+    if road is None:
+        return lambda t: np.zeros((1, 4))
+    if isinstance(road, TrackRoad):
+        if wheelbase is None:
+            raise InputError("wheelbase", None, "a TrackRoad needs the car's wheelbase")
+        road.heights(np.array([0.0, (n_samples - 1) * dt]), wheelbase)  # covers the run?
+        return lambda t: road.heights(t, wheelbase)[None]
+    if callable(road):
+        def call(t: float) -> np.ndarray:
+            z = np.asarray(road(t), dtype=float)
+            return z.reshape(1, 4) if z.ndim == 1 else z
+        z0 = call(0.0)
+        if z0.shape[-1] != 4 or z0.ndim != 2:
+            raise InputError("road", f"callable returning shape {np.shape(road(0.0))}",
+                             "must return 4 heights (FL, FR, RL, RR) or (n_batch, 4)")
+        return call
+    z = np.asarray(road, dtype=float)
+    if z.ndim == 2 and z.shape[0] == 4 and z.shape[1] != 4:
+        raise InputError("road", f"array of shape {z.shape}",
+                         "is wheels × time; pass its transpose, shape (n_samples, 4)")
+    if z.ndim == 2:
+        z = z[None]
+    if z.ndim != 3 or z.shape[-1] != 4:
+        raise InputError("road", f"array of shape {np.shape(road)}",
+                         "expected (n_samples, 4) or (n_batch, n_samples, 4) heights, m")
+    if not np.all(np.isfinite(z)):
+        raise InputError("road", "array", "contains non-finite heights")
+    if z.shape[1] < n_samples:
+        raise InputError("road", f"{z.shape[1]} samples",
+                         f"is shorter than the simulation ({n_samples} samples at dt = {dt:g} s)")
+    n_last = z.shape[1] - 1
+
+    def interp(t: float) -> np.ndarray:
+        s = t / dt
+        j = min(math.floor(s + 1e-9), n_last - 1)
+        w = s - j
+        return (1.0 - w) * z[:, j] + w * z[:, j + 1]
+
+    return interp

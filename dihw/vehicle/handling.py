@@ -38,13 +38,9 @@ import numpy as np
 
 from dihw.errors import InputError, SolverError
 from dihw.vehicle.dp5 import DP5_C, dp5_step
-from dihw.vehicle.full_car import (
-    GRAVITY,
-    Controller,
-    CornerState,
-    FullCar,
-    road_function,
-)
+from dihw.vehicle.full_car_model import GRAVITY, FullCar
+from dihw.vehicle.full_car_roads import road_function
+from dihw.vehicle.full_car_sim import Controller, CornerState
 from dihw.vehicle.tyre import MagicFormulaTyre
 
 __all__ = [

@@ -1,0 +1,358 @@
+"""Time simulation of the 7-DOF full car (fixed-step DP5 or adaptive) with per-corner control.
+
+A controller is a callable ``controller(t, corner) -> (c, b)`` given a
+:class:`CornerState`; it returns per-corner damping (N·s/m) and inertance
+(kg), each broadcastable to (n_batch, 4). It is called once per step and its
+settings are held over the step (all Dormand–Prince stages). Because an
+acceleration-based law would otherwise be an algebraic loop, the relative
+acceleration it sees is the one recorded at the previous output sample
+(zero at t = 0). :func:`~dihw.vehicle.full_car_control.corner_controller`
+makes such a hook from any quarter-car law of :mod:`dihw.vehicle.controllers`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dihw.errors import InputError
+from dihw.vehicle.dp5 import DP5_C, dp5_step
+from dihw.vehicle.full_car_model import CORNERS, FullCar, _check
+from dihw.vehicle.full_car_roads import TrackRoad, road_function
+
+__all__ = ["Controller", "CornerState", "FullCarResult", "simulate_full_car"]
+
+
+@dataclass(frozen=True)
+class CornerState:
+    """What a per-corner controller sees at the start of a step (arrays (n_batch, 4)).
+
+    Attributes
+    ----------
+    rel_disp, rel_vel : numpy.ndarray
+        δ = z_u − z_s (m) and δ̇ (m/s).
+    rel_acc : numpy.ndarray
+        δ̈ at the previous output sample (m/s²), zero at t = 0.
+    body_vel, wheel_vel : numpy.ndarray
+        Velocity of the body above the corner, ż_s (m/s), and of the wheel, ż_u (m/s).
+    body_disp, wheel_disp : numpy.ndarray
+        z_s and z_u, m.
+    body_acc, wheel_acc : numpy.ndarray
+        z̈_s and z̈_u at the previous output sample (m/s²), zero at t = 0.
+    road : numpy.ndarray
+        Road height under the wheel, z_g, m.
+    """
+
+    rel_disp: np.ndarray
+    rel_vel: np.ndarray
+    rel_acc: np.ndarray
+    body_vel: np.ndarray
+    wheel_vel: np.ndarray
+    body_disp: np.ndarray
+    wheel_disp: np.ndarray
+    body_acc: np.ndarray
+    wheel_acc: np.ndarray
+    road: np.ndarray
+
+
+#: ``controller(t, CornerState) -> (c, b)``: per-corner damping (N·s/m) and inertance (kg).
+Controller = Callable[[float, CornerState], tuple[Any, Any]]
+
+
+@dataclass(frozen=True)
+class FullCarResult:
+    """Time histories of a full-car run. Arrays carry a leading batch axis (n_batch, n, ...).
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Sample times, s.
+    q, qd, qdd : numpy.ndarray
+        Coordinates, velocities and accelerations, (n_batch, n, 7), SI.
+    road : numpy.ndarray
+        Road heights under the wheels, (n_batch, n, 4), m.
+    c, b : numpy.ndarray
+        Damping (N·s/m) and inertance (kg) in force over the step starting at each sample.
+    car : FullCar
+        The car simulated.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    road: np.ndarray
+    c: np.ndarray
+    b: np.ndarray
+    car: FullCar
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """Suspension deflection δ = z_u − z_s per corner, m."""
+        return self.q @ self.car.deflection_map.T
+
+    @property
+    def tyre_load(self) -> np.ndarray:
+        """Dynamic tyre load k_t (z_g − z_u) per corner, N (positive pressing down)."""
+        return self.car.k_t * (self.road - self.q[..., 3:])
+
+    @property
+    def body_corner(self) -> np.ndarray:
+        """Body height above each corner, m."""
+        return self.q[..., :3] @ self.car.geometry.T
+
+    def energy(self) -> np.ndarray:
+        """Kinetic plus elastic energy (J) of the model at each sample, (n_batch, n).
+
+        Uses the inertance in force at each sample, so it is a conserved
+        quantity only for constant b.
+        """
+        m = self.car.mass_matrix(self.b)
+        kin = 0.5 * np.einsum("...i,...ij,...j->...", self.qd, m, self.qd)
+        s = self.car.deflection_map
+        spring = 0.5 * np.sum(self.car.k * (self.q @ s.T) ** 2, axis=-1)
+        tyre = 0.5 * np.sum(self.car.k_t * (self.q[..., 3:] - self.road) ** 2, axis=-1)
+        return kin + spring + tyre
+
+    def summary(self) -> dict[str, Any]:
+        """RMS and peak values over the whole run (first batch member), SI units."""
+        def rms(x: np.ndarray) -> np.ndarray:
+            return np.sqrt(np.mean(x**2, axis=0))
+
+        return {
+            "rms_heave_acceleration_m_s2": float(rms(self.qdd[0, :, 0])),
+            "rms_roll_acceleration_rad_s2": float(rms(self.qdd[0, :, 1])),
+            "rms_pitch_acceleration_rad_s2": float(rms(self.qdd[0, :, 2])),
+            "peak_roll_rad": float(np.max(np.abs(self.q[0, :, 1]))),
+            "peak_pitch_rad": float(np.max(np.abs(self.q[0, :, 2]))),
+            "rms_tyre_load_N": dict(zip(CORNERS, rms(self.tyre_load[0]).tolist(), strict=True)),
+            "rms_deflection_m": dict(zip(CORNERS, rms(self.deflection[0]).tolist(), strict=True)),
+        }
+
+    def to_frame(self, member: int = 0) -> Any:
+        """One batch member as a pandas DataFrame with units in the column names."""
+        import pandas as pd
+
+        cols: dict[str, np.ndarray] = {"time_s": self.t}
+        for j, name in enumerate(("heave_m", "roll_rad", "pitch_rad")):
+            cols[name] = self.q[member, :, j]
+        cols["heave_acceleration_m_s2"] = self.qdd[member, :, 0]
+        for i, corner in enumerate(CORNERS):
+            cols[f"wheel_{corner}_m"] = self.q[member, :, 3 + i]
+            cols[f"road_{corner}_m"] = self.road[member, :, i]
+            cols[f"deflection_{corner}_m"] = self.deflection[member, :, i]
+            cols[f"tyre_load_{corner}_N"] = self.tyre_load[member, :, i]
+        return pd.DataFrame(cols)
+
+
+def _batch_size(*arrays: Any) -> int:
+    sizes = {np.shape(a)[0] for a in arrays if a is not None and np.ndim(a) >= 2}
+    if len(sizes) > 1:
+        raise InputError("batch", sorted(sizes), "inputs disagree on the batch size")
+    return sizes.pop() if sizes else 1
+
+
+def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt: float = 1e-3,
+                      *, controller: Controller | None = None, c: Any = None, b: Any = None,
+                      x0: Any = None, method: str = "dp5", rtol: float = 1e-8) -> FullCarResult:
+    """Simulate the 7-DOF ride model with fixed-step Dormand–Prince 5.
+
+    Parameters
+    ----------
+    car : FullCar
+        The car.
+    road : None, TrackRoad, callable or array_like
+        Road heights under FL, FR, RL, RR, m (see :func:`road_function`). A
+        :class:`~dihw.vehicle.full_car_roads.TrackRoad` is evaluated exactly
+        at every solver stage; sampled arrays are linear between samples.
+    duration : float
+        Simulated time, s.
+    dt : float
+        Fixed step and output sample interval, s (the study used 1 ms).
+    controller : callable, optional
+        ``controller(t, CornerState) -> (c, b)`` per corner, held over each step.
+    c, b : array_like, optional
+        Passive damping (N·s/m) and inertance (kg), (4,) or (n_batch, 4):
+        a batch of designs; default the car's.
+    x0 : array_like, optional
+        Initial (q, q̇), (14,) or (n_batch, 14); default static equilibrium.
+    method : {"dp5", "adaptive"}
+        Fixed-step DP5 at ``dt``, or scipy's adaptive DOP853 (passive cars
+        only: a per-step controller needs the fixed step), sampled at ``dt``.
+    rtol : float
+        Relative tolerance of the adaptive method (absolute: 1e-6 of it, SI).
+
+    Returns
+    -------
+    FullCarResult
+    """
+    duration = float(_check("duration", duration))
+    dt = float(_check("dt", dt))
+    n_steps = round(duration / dt)
+    if n_steps < 1 or abs(n_steps * dt - duration) > 1e-9 * max(duration, 1.0):
+        raise InputError("duration", duration, f"must be a positive multiple of dt = {dt:g} s")
+    c_des = car.c if c is None else _check("c", c, positive=False)
+    b_des = car.b if b is None else _check("b", b, positive=False)
+    for name, arr in (("c", c_des), ("b", b_des)):
+        if arr.ndim == 0 or arr.shape[-1] != 4 or arr.ndim > 2:
+            raise InputError(name, arr.tolist(), "expected shape (4,) or (n_batch, 4)")
+    n = n_steps + 1
+    zg = road_function(road, n, dt, car.wheelbase)
+    if isinstance(road, TrackRoad):  # exact heights at every DP5 stage, (n - 1, 6, 1, 4)
+        stage_z = road.stage_heights(car.wheelbase, dt, n_steps)[:, :, None, :]
+        samples = np.concatenate([stage_z[:, 0], stage_z[-1:, -1]])
+    else:
+        stage_z = None
+        samples = np.stack([zg(j * dt) for j in range(n)])  # (n, 1 or n_batch, 4)
+    n_batch = _batch_size(c_des, b_des, x0, samples[0] if samples.shape[1] > 1 else None)
+    x = np.zeros((n_batch, 14)) if x0 is None else np.broadcast_to(
+        _check("x0", x0, positive=None), (n_batch, 14)).copy()
+
+    kmat = car.stiffness_matrix()
+    emat = car.road_matrix()
+    s_map = car.deflection_map
+    geo = car.geometry
+    c_now = np.broadcast_to(c_des, (n_batch, 4)).copy()
+    b_now = np.broadcast_to(b_des, (n_batch, 4)).copy()
+
+    s_t = s_map.T
+
+    def operator(bb: np.ndarray) -> np.ndarray:
+        """M⁻¹ [−K | E K_t | −Sᵀ], (n_batch, 7, 15): acts on (q, z_g, c ⊙ S q̇)."""
+        minv = np.linalg.inv(car.mass_matrix(bb))
+        return np.concatenate([-minv @ kmat, minv @ emat, -minv @ s_t], axis=2)
+
+    op = operator(b_now)
+
+    def rhs_at(z: np.ndarray, xs: np.ndarray) -> np.ndarray:
+        q, qd = xs[:, :7], xs[:, 7:]
+        stacked = np.concatenate([q, np.broadcast_to(z, (n_batch, 4)), c_now * (qd @ s_t)],
+                                 axis=1)
+        return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
+
+    def stage_road(j: int, i: int) -> np.ndarray:
+        return zg((j + DP5_C[i]) * dt) if stage_z is None else stage_z[j, i]
+
+    if method not in ("dp5", "adaptive"):
+        raise InputError("method", method, "expected 'dp5' or 'adaptive'")
+    if method == "adaptive":
+        if controller is not None:
+            raise InputError("method", method, "a per-step controller needs method='dp5'")
+        return _run_adaptive(car, lambda t, xs: rhs_at(zg(t), xs), c_now, b_now, x, zg, n, dt,
+                             rtol)
+    if controller is None and not callable(road):
+        return _run_linear_map(car, op, c_now, b_now, x, samples, stage_z, dt)
+
+    # time-major buffers: each sample is one contiguous write
+    out_x = np.empty((n, n_batch, 14))
+    out_a = np.empty((n, n_batch, 7))
+    out_c = np.empty((n, n_batch, 4))
+    out_b = np.empty((n, n_batch, 4))
+    body_acc_prev = np.zeros((n_batch, 4))
+    wheel_acc_prev = np.zeros((n_batch, 4))
+    for j in range(n):
+        t = j * dt
+        z_now = np.broadcast_to(samples[j], (n_batch, 4))
+        if controller is not None:
+            q, qd = x[:, :7], x[:, 7:]
+            zs, zsd = q[:, :3] @ geo.T, qd[:, :3] @ geo.T
+            state = CornerState(rel_disp=q[:, 3:] - zs, rel_vel=qd[:, 3:] - zsd,
+                                rel_acc=wheel_acc_prev - body_acc_prev, body_vel=zsd,
+                                wheel_vel=qd[:, 3:], body_disp=zs, wheel_disp=q[:, 3:],
+                                body_acc=body_acc_prev, wheel_acc=wheel_acc_prev, road=z_now)
+            cc, bb = controller(t, state)
+            cc = np.broadcast_to(np.asarray(cc, dtype=float), (n_batch, 4))
+            bb = np.broadcast_to(np.asarray(bb, dtype=float), (n_batch, 4))
+            if not (np.min(cc) >= 0 and np.min(bb) >= 0 and np.isfinite(np.sum(cc + bb))):
+                raise InputError("controller", f"c={cc.min():g}, b={bb.min():g} at t={t:g}",
+                                 "must return finite, non-negative damping and inertance")
+            c_now = cc
+            if not np.array_equal(bb, b_now):
+                b_now = bb.copy()
+                op = operator(b_now)
+        k1 = rhs_at(z_now, x)
+        out_x[j], out_a[j], out_c[j], out_b[j] = x, k1[:, 7:], c_now, b_now
+        body_acc_prev, wheel_acc_prev = k1[:, 7:10] @ geo.T, k1[:, 10:]
+        if j < n - 1:
+            # stage 0 is the sample itself: reuse k1
+            x = dp5_step(lambda i, xs, j=j, k1=k1: k1 if i == 0 else rhs_at(stage_road(j, i), xs),
+                         x, dt)
+    t_grid = np.arange(n) * dt
+    road_hist = np.broadcast_to(samples, (n, n_batch, 4)).transpose(1, 0, 2)
+    out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
+    return FullCarResult(t=t_grid, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
+                         road=road_hist, c=out_c.transpose(1, 0, 2),
+                         b=out_b.transpose(1, 0, 2), car=car)
+
+
+def _run_adaptive(car: FullCar, rhs: Callable[[float, np.ndarray], np.ndarray], c: np.ndarray,
+                  b: np.ndarray, x: np.ndarray, zg: Callable[[float], np.ndarray], n: int,
+                  dt: float, rtol: float) -> FullCarResult:
+    """The whole batch as one system through scipy's DOP853, sampled on the output grid."""
+    from scipy.integrate import solve_ivp
+
+    from dihw.errors import SolverError
+
+    n_batch = x.shape[0]
+    t_grid = np.arange(n) * dt
+    sol = solve_ivp(lambda t, y: rhs(t, y.reshape(n_batch, 14)).ravel(), (0.0, t_grid[-1]),
+                    x.ravel(), method="DOP853", t_eval=t_grid, rtol=rtol, atol=1e-6 * rtol,
+                    max_step=0.05)
+    if not sol.success:
+        raise SolverError(f"adaptive full-car integration failed: {sol.message}")
+    xs = sol.y.T.reshape(n, n_batch, 14)
+    acc = np.stack([rhs(t, xk)[:, 7:] for t, xk in zip(t_grid, xs, strict=True)])
+    road = np.stack([np.broadcast_to(zg(t), (n_batch, 4)) for t in t_grid], axis=1)
+    xs, acc = xs.transpose(1, 0, 2), acc.transpose(1, 0, 2)
+    return FullCarResult(t=t_grid, q=xs[..., :7], qd=xs[..., 7:], qdd=acc, road=road,
+                         c=np.broadcast_to(c[:, None, :], (n_batch, n, 4)),
+                         b=np.broadcast_to(b[:, None, :], (n_batch, n, 4)), car=car)
+
+
+def _apply_over_time(mat: np.ndarray, series: np.ndarray) -> np.ndarray:
+    """out[k, b] = mat[b] @ series[k, b] for (n_batch, i, j) and (n, n_batch, j), via BLAS."""
+    return np.matmul(mat, series.transpose(1, 2, 0)).transpose(2, 0, 1)
+
+
+def _run_linear_map(car: FullCar, op: np.ndarray, c: np.ndarray, b: np.ndarray, x: np.ndarray,
+                    samples: np.ndarray, stage_z: np.ndarray | None, dt: float) -> FullCarResult:
+    """Passive model: the DP5 step as one linear map, then a recurrence.
+
+    With constant c and b a Dormand–Prince step is exactly linear in the
+    state and the six stage inputs: x_k+1 = Φ x_k + Σ_i Γ_i u(t_k + c_i dt).
+    Φ and Γ_i come from :func:`~dihw.vehicle.dp5.dp5_step` itself, so this is
+    the generic path's answer (to round-off) at one small product per step.
+    For sampled roads (linear between samples) the stage inputs collapse to
+    Γ₀ z_k + Γ₁ z_k+1 with Γ₀ = Σ (1 − c_i) Γ_i and Γ₁ = Σ c_i Γ_i.
+    """
+    n_batch, n = x.shape[0], samples.shape[0]
+    s_map = car.deflection_map
+    a = np.zeros((n_batch, 14, 14))
+    a[:, :7, 7:] = np.eye(7)
+    a[:, 7:, :7] = op[:, :, :7]
+    a[:, 7:, 7:] = op[:, :, 11:] @ (c[:, :, None] * s_map)
+    bu = np.zeros((n_batch, 14, 4))
+    bu[:, 7:] = op[:, :, 7:11]
+    phi = dp5_step(lambda _i, m: a @ m, np.broadcast_to(np.eye(14), a.shape), dt)
+    gam = [dp5_step(lambda i, m, k=k: a @ m + (bu if i == k else 0.0), np.zeros(bu.shape), dt)
+           for k in range(6)]
+    if stage_z is None:
+        gam0 = sum((1.0 - ci) * g for ci, g in zip(DP5_C, gam, strict=True))
+        gam1 = sum(ci * g for ci, g in zip(DP5_C, gam, strict=True))
+        forcing = _apply_over_time(gam0, samples[:-1]) + _apply_over_time(gam1, samples[1:])
+    else:
+        forcing = sum(_apply_over_time(g, stage_z[:, i]) for i, g in enumerate(gam))
+    out_x = np.empty((n, n_batch, 14))
+    out_x[0] = x
+    for j in range(n - 1):
+        x = np.einsum("bij,bj->bi", phi, x) + forcing[j]
+        out_x[j + 1] = x
+    out_a = _apply_over_time(a[:, 7:], out_x) + _apply_over_time(bu[:, 7:], samples)
+    out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
+    return FullCarResult(t=np.arange(n) * dt, q=out_x[..., :7], qd=out_x[..., 7:], qdd=out_a,
+                         road=np.broadcast_to(samples.transpose(1, 0, 2), (n_batch, n, 4)),
+                         c=np.broadcast_to(c[:, None, :], (n_batch, n, 4)),
+                         b=np.broadcast_to(b[:, None, :], (n_batch, n, 4)), car=car)
