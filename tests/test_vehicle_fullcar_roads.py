@@ -110,3 +110,42 @@ def test_bad_track_roads():
         from dihw.vehicle.full_car import road_function
 
         road_function(track_road({"type": "iso"}), 11, 0.1)
+
+
+def test_batches_and_the_handling_model_on_track_roads():
+    road = track_road({"type": "bump", "height": 0.02, "length": 2.0, "position": 2.0,
+                       "speed": 15.0, "track": "left"})
+    cs = np.array([[900.0] * 4, [3000.0, 3000.0, 900.0, 900.0]])
+    batch = simulate_full_car(STUDY, road, duration=0.5, c=cs)
+    for i, c in enumerate(cs):
+        single = simulate_full_car(STUDY.replace(c=c), road, duration=0.5)
+        np.testing.assert_allclose(batch.q[i], single.q[0], rtol=0, atol=1e-14)
+    from dihw.vehicle.handling import simulate_handling
+
+    car = STUDY.replace(h_cg=0.0)  # no steer, h = 0: the ride coordinates are the 7-DOF ones
+    ride = simulate_full_car(car, road, duration=0.5)
+    res = simulate_handling(car, lambda t: 0.0, 15.0, duration=0.5, road=road)
+    assert np.min(res.fz) > 0  # no wheel lifts (the ride model has no lift-off)
+    np.testing.assert_allclose(res.q[0], ride.q[0], rtol=0, atol=1e-12)
+
+
+def test_split_modules_keep_the_full_car_names():
+    from dihw.vehicle import (
+        dp5,
+        full_car,
+        full_car_file,
+        full_car_linear,
+        full_car_model,
+        full_car_sim,
+    )
+
+    old = ["CORNERS", "Controller", "CornerState", "FullCar", "FullCarResult", "LinearFullCar",
+           "corner_geometry", "dp5_step", "full_car_from_mapping", "load_full_car",
+           "road_function", "simulate_full_car", "state_space", "GRAVITY"]
+    assert set(old) <= set(full_car.__all__)
+    homes = (full_car_model, full_car_file, full_car_sim, full_car_linear, dp5)
+    for name in old:
+        owner = [m for m in homes if name in getattr(m, "__all__", ())]
+        if name != "road_function":
+            assert getattr(full_car, name) is getattr(owner[0], name), name
+    assert full_car.dp5_step is dp5.dp5_step  # one Dormand–Prince step in the package
