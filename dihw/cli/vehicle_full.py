@@ -136,8 +136,8 @@ _PARAM_HELP = ("Control-law parameter in SI, one value or four (FL,FR,RL,RR): c_
 @click.option("--road-param", "road_params", multiple=True, metavar="KEY=VALUE",
               help="Road parameter (SI or unit string): height, t_start, frequency, wheels "
                    "(step, sine); speed=20, class=B, convention=study, seed=3, "
-                   "correlation=0.5, count, n_min, n_max (iso); height/depth, length, "
-                   "position, track=left (bump, pothole).")
+                   "correlation=0.5, count, n_min, n_max (iso; noise: n_c, dx, length); "
+                   "height/depth, length, position, track=left (bump, pothole).")
 @click.option("--height", type=float, default=0.1, show_default=True,
               help="Step height or sine amplitude, m.")
 @click.option("--frequency", type=float, default=1.0, show_default=True,
