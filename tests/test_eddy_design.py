@@ -42,8 +42,10 @@ def test_base_designs_load_with_si_values(repo_root):
         m = d.magnets
         assert (m.gap, m.height, m.segments, m.configuration, m.material) == (
             0.002, 0.010, 1, "opposite", "NdFeB")
-        assert m.footprint.span == pytest.approx(math.radians(45))
-        assert m.footprint.r_outer - m.footprint.r_inner == pytest.approx(0.045)
+        # the calibration rule chosen once: bore + 2 mm to rim - 2 mm, 60 deg
+        assert m.footprint.span == pytest.approx(math.radians(60))
+        assert m.footprint.r_outer == pytest.approx(d.flywheel.d_o / 2 - 0.002)
+        assert m.footprint.r_inner == pytest.approx(d.flywheel.d_i / 2 + 0.002)
     coil = load_design(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
     assert coil.ampere_turns == pytest.approx(1000.0) and coil.magnets is None
 

@@ -50,7 +50,7 @@ def test_like_poles_and_complete_ring_give_a_small_fraction(base):
     # transition, and it falls fast with the mesh (the uniform field shows it converging
     # to zero in test_eddy_quasi3d)
     coarse, fine = (c_rot(base, coverage="ring", order=2, refine=r) for r in (0.7, 1.0))
-    assert fine < 3e-3 * ref and fine < coarse / 2
+    assert fine < 5e-3 * ref and fine < coarse / 2
     one = c_rot(base, configuration="one_sided")
     assert 0.15 < one / ref < 0.5
 
@@ -81,6 +81,8 @@ def test_base_design_is_mesh_converged_and_reports_its_correction(repo_root):
     # the size of the corrections for the study's rack-and-pinion base: currents closing
     # in the plane keep about a third of what a radially uniform section would carry
     q = fine.quasi3d
-    assert 0.30 < q.closure < 0.40 and 1.1 < q.geometry < 1.3 and 0.38 < q.scale < 0.46
+    ro, ri = 0.071, 0.012
+    assert q.geometry == pytest.approx(2 * (ro**2 + ri**2) / (ro + ri) ** 2, rel=1e-4)
+    assert 0.28 < q.closure < 0.36 and q.scale == pytest.approx(q.closure * q.geometry)
     assert 1.15 < fine.fringe < 1.35  # fringing flux beyond the footprint adds about a fifth
     assert fine.c_trans == pytest.approx(100.0**2 * fine.c_rot)

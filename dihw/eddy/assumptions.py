@@ -41,7 +41,7 @@ def list_assumptions(design: EddyDesign) -> list[str]:
     list of str
         One sentence each; the design-specific ones first.
     """
-    layout = build_layout(design)
+    layout = build_layout(design, fields=False)  # dimensions and notes only
     out: list[str] = []
     m = design.magnets
     if m is not None:
@@ -94,6 +94,6 @@ def list_assumptions(design: EddyDesign) -> list[str]:
                    f"{design.ampere_turns:g} A-turns on a {_mm(c.core_length)} '{c.core}' core")
         if c.placement == "beside":
             offset = math.degrees(res["beside_offset_rad"])
-            out.append(f"coils beside the magnets: offset {offset:.4g}° (edge to edge 1 mm)")
+            out.append(f"coils beside the magnets: offset {offset:.4g}° (winding to magnet 1 mm)")
     out += list(layout.notes)
     return out + list(MODEL_ASSUMPTIONS)

@@ -199,8 +199,10 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
             offset = 0.0
             if c.placement == "beside":
                 probe = _footprints(shape, dims, 1, "partial", 0.0, "coils")[0]
+                # the winding layer sits outside the core footprint: keep it clear too
                 offset = (_half_angle(magnet_fps[0]) + _half_angle(probe)
-                          + 0.001 / probe.centre_radius)
+                          + (d.DEFAULT_WINDING_THICKNESS + d.BESIDE_CLEARANCE)
+                          / probe.centre_radius)
                 resolved["coils"]["beside_offset_rad"] = offset
             coil_fps = _footprints(shape, dims, c.segments, "partial", offset, "coils")
             sides = _SIDES[c.configuration]

@@ -1,0 +1,321 @@
+"""Torque–speed curve of an eddy-current damper: the FEM section, corrected in 3-D.
+
+Model. The 2-D section through the footprints at their mean radius r_m,
+unrolled around the whole circumference (:mod:`dihw.eddy.section`), is solved
+with :mod:`dihw.fem` at every speed with ONE assembly (one LU per speed). Its
+drag per unit depth × radial depth D × r_m is the section torque T_s(Ω). The
+section sees the reaction field of the eddy currents (the peak and the fall
+beyond it) but not what lies outside its plane, so T_s is multiplied by
+
+    k = c_rot,q3d / c_s,      c_s = lim_{Ω→0} T_s / Ω (one extra solve at Ω = 0.01 rad/s),
+
+with c_rot,q3d the quasi-3-D disc-plane damping under the 3-D charged-face field
+(:func:`dihw.eddy.design_damping`). Both are low-magnetic-Reynolds limits of
+the same physics, so the corrected curve's low-speed slope IS the quasi-3-D
+c_rot, and the section supplies the speed dependence. ``k`` factors into
+``scale`` = closure × geometry (in-plane closure of the currents round the
+footprint ends and the radial variation of v and arc length, on the
+footprint-uniform field: :class:`dihw.eddy.Quasi3DResult`) and
+``field_factor`` = k / scale: the 3-D field over the 2-D one. A radially
+infinite 2-D magnet has a WEAKER field in the disc than the real block (its
+far pole face cancels more: a 2-D sheet's field decays like atan, not like a
+3-D face's solid angle), which is why the field factor exceeds 1 for short
+magnets (1.5 for the rack-and-pinion base).
+
+Like poles (and like coils) drive currents odd through the thickness; they
+close through the thickness at the radial ends, not in the plane, and the
+thin-disc model gives 0. There k = local geometry ∫r² dA / (r_m² A) ×
+the field factor of the same design with opposite poles. A complete ring is
+axisymmetric: no EMF in either model, torque exactly 0.
+
+Mesh. ``mesh="normal"`` (refinement 1 of :func:`dihw.eddy.section.section_problem`,
+P2, graded, about 16 000 unknowns for the base) was chosen with
+:func:`dihw.fem.convergence.curve_convergence` on the rack-and-pinion base:
+levels 0.5/1/2 differ by < 0.05 % in torque at every speed 0–300 rad/s
+(``tests/test_eddy_curve.py`` checks normal against fine to 0.2 %).
+``"coarse"`` (refinement 0.5) is within 0.1 % and used by the trend tests;
+``"fine"`` (2) is for verification.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from dihw.eddy import design as d
+from dihw.eddy.assumptions import list_assumptions
+from dihw.eddy.damping import design_damping
+from dihw.eddy.design import EddyDesign, build_transmission
+from dihw.eddy.fit import linear_fit, peak, two_region_fit
+from dihw.eddy.section import MESH_LEVELS, build_section, section_problem
+from dihw.errors import InputError
+
+__all__ = ["DEFAULT_SPEEDS", "SECTION_ASSUMPTIONS", "TorqueSpeedCurve", "torque_speed_curve"]
+
+#: 31 speeds 0–300 rad/s (the study's); continued up to 600 rad/s while the peak is beyond.
+DEFAULT_SPEEDS = np.linspace(0.0, 300.0, 31)
+_PROBE = 0.01  # rad/s: the low-Rm limit of the section
+_EXTEND_TO = 2.0  # default speeds continue (same step, batches of _BATCH) up to 2x the last
+_BATCH = 4
+
+SECTION_ASSUMPTIONS = (
+    "torque-speed curve from the 2-D FEM section at the footprints' area-weighted mean "
+    "radius, unrolled round the full circumference; section torque = drag per unit depth "
+    "x radial depth (total footprint area / arc length) x mean radius",
+    "section torque scaled by k = quasi-3-D c_rot / section low-speed slope (one factor "
+    "per design): the corrected curve's low-speed slope is the disc-plane c_rot, its speed "
+    "dependence (peak, fall) that of the section; the reaction field's 3-D closure is not "
+    "modelled",
+    "section materials linear: magnets at their recoil permeability, iron cores, pole "
+    "pieces and back iron at constant permeability (no saturation in the section)",
+    f"coil windings: layers {1e3 * d.DEFAULT_WINDING_THICKNESS:g} mm thick either side of "
+    "the core, as tall as the core, uniform current density",
+    "like poles: currents close through the disc thickness (closure 1), k = local "
+    "geometry x the field factor of the opposite-pole design",
+)
+
+
+@dataclass(frozen=True)
+class TorqueSpeedCurve:
+    """A damper's braking torque against flywheel speed, fits and strut view.
+
+    Attributes
+    ----------
+    speeds : ndarray
+        Flywheel speeds, rad/s.
+    torque : ndarray
+        Braking torque, corrected to 3-D (k × section), N·m.
+    torque_section : ndarray
+        Uncorrected section torque, N·m.
+    correction_scale : float
+        k = torque / torque_section, dimensionless.
+    scale : float
+        Its in-plane part (closure × geometry of the disc-plane model).
+    field_factor : float
+        Its field part k / scale (3-D over 2-D field), dimensionless.
+    c_rot, r2 : float
+        Slope of the line through the origin over 0–``fit_max`` (N·m·s/rad) and its R².
+    c_rot_segments : tuple of float
+        Two-region slopes below and above ``break_speed``, N·m·s/rad.
+    peak_torque, peak_speed : float
+        Peak of the curve, N·m and rad/s (the last sample if ``peak_found`` is False).
+    peak_found : bool
+        True when the curve falls beyond its peak within the speeds solved.
+    energy_balance_ok : bool
+        Every FEM solve balanced F·v = loss within 1 %.
+    assumptions : list of str
+        Every assumption made.
+    transmission : float
+        Transmission ratio r, rad/m.
+    c_rot_quasi3d : float
+        Disc-plane low-speed c_rot (3-D field), N·m·s/rad.
+    c_section : float
+        Section low-speed slope, N·m·s/rad (uncorrected).
+    fit_max, break_speed : float
+        Fit range end and break of the two-region fit, rad/s.
+    mesh : str
+        Mesh level used.
+    n_dofs : int
+        FEM unknowns.
+    solve_time : float
+        Wall time of assembly and all solves, s.
+    name : str
+        The design's name.
+    """
+
+    speeds: np.ndarray
+    torque: np.ndarray
+    torque_section: np.ndarray
+    correction_scale: float
+    scale: float
+    field_factor: float
+    c_rot: float
+    r2: float
+    c_rot_segments: tuple[float, float]
+    peak_torque: float
+    peak_speed: float
+    peak_found: bool
+    energy_balance_ok: bool
+    assumptions: list[str]
+    transmission: float
+    c_rot_quasi3d: float
+    c_section: float
+    fit_max: float = 100.0
+    break_speed: float = 50.0
+    mesh: str = "normal"
+    n_dofs: int = 0
+    solve_time: float = 0.0
+    name: str = ""
+    energy_balance_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def c_trans(self) -> float:
+        """Strut damping r² c_rot, N·s/m."""
+        return self.transmission**2 * self.c_rot
+
+    @property
+    def linear_velocity_range(self) -> tuple[float, float]:
+        """Strut velocities, m/s, that the fit range 0–``fit_max`` rad/s maps to."""
+        return 0.0, self.fit_max / self.transmission
+
+    def strut_curve(self) -> tuple[np.ndarray, np.ndarray]:
+        """Strut force–velocity curve (velocity m/s, force N), odd: F(−v) = −F(v).
+
+        v = Ω / r and F = r T(Ω); negative velocities mirror the positive ones.
+        """
+        v = self.speeds / self.transmission
+        f = self.transmission * self.torque
+        pos = v > 0
+        return (np.concatenate([-v[pos][::-1], v[~pos], v[pos]]),
+                np.concatenate([-f[pos][::-1], f[~pos], f[pos]]))
+
+    def to_frame(self):
+        """pandas DataFrame of the curve, units in the column names."""
+        import pandas as pd
+
+        r = self.transmission
+        return pd.DataFrame({
+            "speed_rad_s": self.speeds,
+            "torque_N_m": self.torque,
+            "torque_section_N_m": self.torque_section,
+            "strut_velocity_m_s": self.speeds / r,
+            "strut_force_N": r * self.torque,
+            "energy_balance_error": (self.energy_balance_error if self.energy_balance_error.size
+                                     else np.full(self.speeds.size, np.nan)),
+        })
+
+    def summary(self) -> dict:
+        """JSON-ready dict of the fits and corrections (SI units; NaN → None)."""
+        from dihw.eddy.curve_output import summary_dict
+
+        return summary_dict(self)
+
+    def save(self, out_dir: str | os.PathLike[str]) -> dict[str, Path]:
+        """Write torque_speed.csv, strut_force_velocity.csv, torque_speed.png, summary.json.
+
+        Files are written atomically into ``out_dir`` (created); returns their paths.
+        """
+        from dihw.eddy.curve_output import save_curve
+
+        return save_curve(self, out_dir)
+
+
+def _solve(problem, section, speeds: np.ndarray):
+    sweep = problem.sweep(np.asarray(speeds, dtype=float) * section.r_mean)
+    torque = sweep.drag * section.depth * section.r_mean
+    return torque, sweep.energy_balance_error, sweep.all_balanced
+
+
+def _low_speed_slope(section, refine: float) -> float:
+    torque, *_ = _solve(section_problem(section, _PROBE, refine=refine), section, [_PROBE])
+    return float(torque[0] / _PROBE)
+
+
+def _like_correction(design: EddyDesign, section, refine: float) -> tuple[float, float]:
+    """(k, field factor) for like poles: local geometry × the opposite-pole field factor."""
+    sibling = {"like": ("magnets", "opposite"), "two_like": ("coils", "two_opposite")}
+    part = "magnets" if design.magnets is not None and design.magnets.configuration == "like" \
+        else "coils"
+    spec = getattr(design, part)
+    opp = design.model_copy(update={part: spec.model_copy(
+        update={"configuration": sibling[spec.configuration][1]})})
+    q = design_damping(opp)
+    c_s = _low_speed_slope(build_section(opp), refine)
+    ff = q.c_rot / (q.quasi3d.scale * c_s) if c_s > 0 and q.quasi3d.scale > 0 else 1.0
+    fps = [r.footprint for r in section.layout.regions]
+    xq = [fp.quadrature(16) for fp in fps]
+    r2a = sum(float(np.sum(w * (x**2 + y**2))) for x, y, w in xq)
+    area = sum(float(np.sum(w)) for _, _, w in xq)
+    geometry = r2a / (section.r_mean**2 * area)
+    return geometry * ff, ff
+
+
+def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
+                       fit_max: float = 100.0, break_speed: float = 50.0) -> TorqueSpeedCurve:
+    """Braking torque of ``design`` against flywheel speed, with fits.
+
+    Parameters
+    ----------
+    design : EddyDesign
+        A validated design (:func:`dihw.eddy.load_design`).
+    speeds : array_like, optional
+        Flywheel speeds, rad/s (≥ 0). Default 31 speeds 0–300 rad/s, continued in
+        10 rad/s steps (up to 600 rad/s) while the torque has not yet peaked.
+    mesh : {"coarse", "normal", "fine"}
+        Mesh level (module docstring: chosen by a convergence study).
+    fit_max : float
+        End of the line-through-the-origin fit range, rad/s (the study's 100).
+    break_speed : float
+        Break of the two-region fit, rad/s (the study's 50).
+
+    Returns
+    -------
+    TorqueSpeedCurve
+    """
+    import time
+
+    if mesh not in MESH_LEVELS:
+        raise InputError("mesh", mesh, f"must be one of {sorted(MESH_LEVELS)}")
+    refine = MESH_LEVELS[mesh]
+    default = speeds is None
+    sp = DEFAULT_SPEEDS.copy() if default else np.atleast_1d(np.asarray(speeds, dtype=float))
+    if sp.size < 3 or not np.all(np.isfinite(sp)) or np.any(sp < 0):
+        raise InputError("speeds", list(np.round(sp, 6)), "need >= 3 finite speeds >= 0 rad/s")
+    sp = np.unique(sp)
+    if not np.any((sp > 0) & (sp <= fit_max)):
+        raise InputError("speeds", float(sp.max()), f"no speed in the fit range 0–{fit_max} rad/s")
+    t0 = time.perf_counter()
+    section = build_section(design)
+    q = design_damping(design)
+    # ONE assembly: with default speeds the mesh is fine enough (element Peclet < 1)
+    # for twice the last speed, so the search for the peak needs no new problem
+    top = float(sp.max()) * (_EXTEND_TO if default else 1.0)
+    problem = section_problem(section, top, refine=refine)
+    torque, err, ok = _solve(problem, section, np.concatenate([[_PROBE], sp]))
+    c_s = float(torque[0] / _PROBE)
+    torque, err = torque[1:], err[1:]
+    step = float(sp[1] - sp[0]) if default else 0.0
+    while default and int(np.argmax(torque)) == sp.size - 1 and sp[-1] + step <= top + 1e-9:
+        more = sp[-1] + step * np.arange(1, _BATCH + 1)
+        more = more[more <= top + 1e-9]
+        t_more, e_more, ok_more = _solve(problem, section, more)
+        sp, torque = np.concatenate([sp, more]), np.concatenate([torque, t_more])
+        err, ok = np.concatenate([err, e_more]), ok and ok_more
+    # at standstill a DC field exerts no drag: the stress integral's round-off is not a torque
+    torque = np.where(sp == 0, 0.0, torque)
+    scale = q.quasi3d.scale
+    configs = {getattr(design.magnets, "configuration", None),
+               getattr(design.coils, "configuration", None)}
+    ring = design.magnets is not None and design.magnets.coverage == "ring"
+    if ring or not c_s > 0:
+        k, ff, scale = 1.0, 1.0, 1.0
+    elif q.c_rot > 0 and math.isfinite(scale) and scale > 0:
+        k = q.c_rot / c_s
+        ff = k / scale
+    elif configs & {"like", "two_like"}:
+        k, ff = _like_correction(design, section, refine)
+        scale = k / ff
+    else:
+        raise InputError("design", design.name, "the quasi-3-D model gives no correction "
+                         "for this configuration")
+    corrected = k * torque
+    line = linear_fit(sp, corrected, max_speed=fit_max)
+    hinge = two_region_fit(sp, corrected, break_speed=break_speed, max_speed=fit_max) \
+        if np.any(sp > break_speed) and np.any((sp > 0) & (sp <= break_speed)) else None
+    pk, ps = peak(sp, corrected)
+    found = 0 < int(np.argmax(corrected)) < sp.size - 1
+    r = float(build_transmission(design.transmission).ratio)
+    return TorqueSpeedCurve(
+        speeds=sp, torque=corrected, torque_section=torque, correction_scale=float(k),
+        scale=float(scale), field_factor=float(ff), c_rot=line.c, r2=line.r2,
+        c_rot_segments=(hinge.c1, hinge.c2) if hinge else (math.nan, math.nan),
+        peak_torque=pk, peak_speed=ps, peak_found=bool(found), energy_balance_ok=bool(ok),
+        assumptions=list_assumptions(design) + list(SECTION_ASSUMPTIONS), transmission=r,
+        c_rot_quasi3d=float(q.c_rot), c_section=c_s, fit_max=float(fit_max),
+        break_speed=float(break_speed), mesh=mesh, n_dofs=int(problem.n_dofs),
+        solve_time=time.perf_counter() - t0, name=design.name,
+        energy_balance_error=np.asarray(err, dtype=float))

@@ -1,0 +1,120 @@
+"""Output of a :class:`~dihw.eddy.curve.TorqueSpeedCurve`: summary dict, CSVs, plot."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from dihw.io.atomic import atomic_path, write_json, write_text
+
+__all__ = ["clean_json", "plot_curve", "save_curve", "summary_dict"]
+
+
+def clean_json(obj):
+    """``obj`` with numpy scalars/arrays made plain and NaN/inf replaced by None."""
+    if isinstance(obj, dict):
+        return {str(k): clean_json(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple | np.ndarray):
+        return [clean_json(v) for v in obj]
+    if hasattr(obj, "item") and not isinstance(obj, str):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def summary_dict(curve) -> dict:
+    """JSON-ready summary of ``curve`` (a TorqueSpeedCurve); SI units, NaN → None.
+
+    Keys: c_rot (N·m·s/rad), r2, c_rot_segments ([below, above] the break, N·m·s/rad),
+    c_trans (N·s/m), peak_torque (N·m), peak_speed (rad/s), peak_found,
+    linear_velocity_range (m/s), correction_scale and its parts scale and
+    field_factor, c_rot_quasi3d and c_section (N·m·s/rad), transmission_ratio_rad_m,
+    energy_balance_ok, fit_range_rad_s, break_speed_rad_s, mesh, n_dofs,
+    solve_time_s, speeds_rad_s, torque_N_m, assumptions.
+    """
+    return clean_json({
+        "name": curve.name,
+        "c_rot": curve.c_rot,
+        "r2": curve.r2,
+        "c_rot_segments": list(curve.c_rot_segments),
+        "c_trans": curve.c_trans,
+        "peak_torque": curve.peak_torque,
+        "peak_speed": curve.peak_speed,
+        "peak_found": curve.peak_found,
+        "linear_velocity_range": list(curve.linear_velocity_range),
+        "correction_scale": curve.correction_scale,
+        "scale": curve.scale,
+        "field_factor": curve.field_factor,
+        "c_rot_quasi3d": curve.c_rot_quasi3d,
+        "c_section": curve.c_section,
+        "transmission_ratio_rad_m": curve.transmission,
+        "energy_balance_ok": curve.energy_balance_ok,
+        "fit_range_rad_s": [0.0, curve.fit_max],
+        "break_speed_rad_s": curve.break_speed,
+        "mesh": curve.mesh,
+        "n_dofs": curve.n_dofs,
+        "solve_time_s": curve.solve_time,
+        "speeds_rad_s": curve.speeds,
+        "torque_N_m": curve.torque,
+        "assumptions": list(curve.assumptions),
+    })
+
+
+def plot_curve(curve, path: str | os.PathLike[str]) -> Path:
+    """Torque–speed plot of ``curve`` (corrected, section, fitted line, peak) as PNG at ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(curve.speeds, curve.torque, "o-", ms=3, label="torque (3-D corrected)")
+    ax.plot(curve.speeds, curve.torque_section, "--", lw=1,
+            label=f"2-D section (× {curve.correction_scale:.3g} = corrected)")
+    s = np.array([0.0, curve.fit_max])
+    ax.plot(s, curve.c_rot * s, "k:", lw=1.5,
+            label=f"fit 0–{curve.fit_max:g} rad/s: c_rot = {curve.c_rot:.4g} N·m·s/rad "
+                  f"(R² {curve.r2:.4f})")
+    ax.plot([curve.peak_speed], [curve.peak_torque], "r*", ms=10,
+            label=f"peak {curve.peak_torque:.3g} N·m at {curve.peak_speed:.0f} rad/s")
+    ax.set_xlabel("flywheel speed Ω (rad/s)")
+    ax.set_ylabel("braking torque T (N·m)")
+    ax.set_title(curve.name or "eddy-current damper", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def _csv(columns: dict[str, np.ndarray]) -> str:
+    names = list(columns)
+    rows = zip(*(np.asarray(columns[n], dtype=float) for n in names), strict=True)
+    return "\n".join([",".join(names)] + [",".join(f"{v:.10g}" for v in row)
+                                          for row in rows]) + "\n"
+
+
+def save_curve(curve, out_dir: str | os.PathLike[str]) -> dict[str, Path]:
+    """Write torque_speed.csv, strut_force_velocity.csv, torque_speed.png and summary.json.
+
+    ``curve`` is a TorqueSpeedCurve; ``out_dir`` is created if missing.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    frame = curve.to_frame()
+    paths = {
+        "torque_speed": write_text(out / "torque_speed.csv",
+                                   _csv({c: frame[c].to_numpy() for c in frame.columns})),
+    }
+    v, f = curve.strut_curve()
+    paths["strut"] = write_text(out / "strut_force_velocity.csv",
+                                _csv({"velocity_m_s": v, "force_N": f}))
+    paths["plot"] = plot_curve(curve, out / "torque_speed.png")
+    paths["summary"] = write_json(out / "summary.json", summary_dict(curve))
+    return paths

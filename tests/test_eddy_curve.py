@@ -1,0 +1,147 @@
+"""Torque–speed curves from the FEM section with the quasi-3-D correction."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from dihw.eddy import load_design
+from dihw.eddy.curve import DEFAULT_SPEEDS, torque_speed_curve
+from dihw.eddy.field import thickness_mean_bz
+from dihw.eddy.layout import build_layout
+from dihw.eddy.section import build_section, section_problem
+from dihw.errors import InputError
+from dihw.fem import FieldMaterial
+
+
+@pytest.fixture(scope="module")
+def base(repo_root):
+    return load_design(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+
+
+@pytest.fixture(scope="module")
+def curve(base):
+    return torque_speed_curve(base)
+
+
+def test_base_curve_peaks_and_falls(curve):
+    assert curve.energy_balance_ok
+    assert np.all(np.abs(curve.energy_balance_error) < 0.01)
+    assert curve.speeds[:31] == pytest.approx(DEFAULT_SPEEDS)
+    assert curve.peak_found and 100 < curve.peak_speed < 600
+    k = int(np.argmax(curve.torque))
+    after = curve.torque[k:]
+    assert after.size >= 2 and np.all(np.diff(after) < 0)  # falls beyond the peak
+    assert np.all(np.diff(curve.torque[: k + 1]) > 0)  # rises up to it
+    assert curve.peak_torque >= curve.torque.max() - 1e-12
+
+
+def test_low_speed_slope_is_the_quasi3d_c_rot(curve):
+    # by construction k = c_q3d / c_section: the corrected low-Rm slope is the disc-plane c_rot
+    assert curve.correction_scale * curve.c_section == pytest.approx(curve.c_rot_quasi3d,
+                                                                     rel=1e-9)
+    # both are low-Rm limits: the fitted 0-100 rad/s slope is below them only by the
+    # curvature the reaction field already brings in (measured 5 %)
+    assert curve.c_rot == pytest.approx(curve.c_rot_quasi3d, rel=0.08)
+    assert curve.c_rot < curve.c_rot_quasi3d
+    assert curve.correction_scale == pytest.approx(curve.scale * curve.field_factor, rel=1e-12)
+
+
+def test_field_factor_is_the_3d_over_2d_field(base, curve):
+    """The brief's literal correction (section × disc-plane ``scale``) misses the field:
+    a radially infinite 2-D magnet has a weaker field in the disc than the real block.
+    The field factor is close to the squared ratio of the two centre fields."""
+    lay = build_layout(base)
+    sec = build_section(base)
+    b3 = float(thickness_mean_bz(list(lay.faces), np.array([sec.r_mean]), np.array([0.0]),
+                                 sec.thickness)[0])
+    m = base.magnets
+    half_w = 0.5 * lay.regions[0].footprint.section_length
+    br = 1.23
+
+    def strip(a):  # 2-D charged strip of half-width half_w at distance a (charged-sheet field)
+        return br / math.pi * (math.atan(half_w / a) - math.atan(half_w / (a + m.height)))
+
+    ys = np.linspace(-0.5, 0.5, 401) * sec.thickness
+    near = 0.5 * sec.thickness + m.gap
+    b2 = float(np.mean([strip(near - y) + strip(near + y) for y in ys]))
+    assert b3 > 1.15 * b2  # the 3-D field is stronger
+    assert curve.field_factor == pytest.approx((b3 / b2) ** 2, rel=0.15)
+
+
+def test_section_low_speed_matches_charged_sheet_field(base):
+    """Independent check of the section (geometry, D × r_m scaling, motional term): at
+    low Rm the drag per unit depth is F/v = σ ∫ B_y² dA over the disc, with B_y the
+    analytic 2-D field of the magnets' charged faces (μ_rec set to 1 for this check)."""
+    sec = build_section(base)
+    mats = {k: (FieldMaterial.magnet(*v.remanence, mu_r=1.0) if k.startswith("magnet") else v)
+            for k, v in sec.materials.items()}
+    sec = type(sec)(**{**sec.__dict__, "materials": mats})
+    pr = section_problem(sec, 1.0, refine=0.5)
+    v = 1e-3
+    c_fem = pr.solve(v).drag / v * sec.depth * sec.r_mean**2
+    # analytic field: sum of charged strips, evaluated on a fine grid over the disc
+    faces = []
+    for r in sec.rects:
+        if r.name.startswith("magnet"):
+            b = mats[r.name].remanence[1]
+            faces += [(r.x0, r.x1, r.y1, b), (r.x0, r.x1, r.y0, -b)]
+    x = np.linspace(0, sec.length, 6001)
+    y = np.linspace(-0.5, 0.5, 41) * sec.thickness
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    by = np.zeros_like(X)
+    for x0, x1, yf, rho in faces:
+        for shift in (-sec.length, 0.0, sec.length):  # periodic neighbours
+            by += rho / (2 * math.pi) * (np.arctan2(x1 + shift - X, Y - yf)
+                                         - np.arctan2(x0 + shift - X, Y - yf))
+    by -= by.mean(axis=0)  # periodic A: zero net flux through the section
+    sigma = mats["disc"].sigma
+    integral = np.trapezoid(np.trapezoid(by**2, y, axis=1), x)
+    c_exact = sigma * integral * sec.depth * sec.r_mean**2
+    assert c_fem == pytest.approx(c_exact, rel=0.02)
+
+
+def test_normal_mesh_converged(base, curve):
+    fine = torque_speed_curve(base, speeds=[0, 50, 100, 200, 300], mesh="fine")
+    idx = [int(np.flatnonzero(curve.speeds == s)[0]) for s in (50, 100, 200, 300)]
+    assert curve.torque[idx] == pytest.approx(fine.torque[1:], rel=2e-3)
+
+
+def test_strut_view(curve):
+    v, f = curve.strut_curve()
+    assert np.all(np.diff(v) > 0) and v[0] == -v[-1]
+    assert f == pytest.approx(-f[::-1])  # odd
+    r = curve.transmission
+    assert r == pytest.approx(100.0)  # rack and pinion, 20 mm pinion: 2/d
+    assert curve.c_trans == pytest.approx(r**2 * curve.c_rot)
+    assert curve.linear_velocity_range == pytest.approx((0.0, 1.0))
+    pos = v > 0
+    assert np.interp(0.5, v[pos], f[pos]) == pytest.approx(
+        r * np.interp(50.0, curve.speeds, curve.torque))
+
+
+def test_save_and_summary(curve, tmp_path):
+    paths = curve.save(tmp_path)
+    head = (tmp_path / "torque_speed.csv").read_text().splitlines()[0].split(",")
+    assert head[:3] == ["speed_rad_s", "torque_N_m", "torque_section_N_m"]
+    strut = (tmp_path / "strut_force_velocity.csv").read_text().splitlines()
+    assert strut[0] == "velocity_m_s,force_N" and len(strut) == 2 * curve.speeds.size
+    assert paths["plot"].stat().st_size > 10_000
+    s = curve.summary()
+    for key in ("c_rot", "r2", "c_rot_segments", "c_trans", "peak_torque", "peak_speed",
+                "linear_velocity_range", "assumptions", "correction_scale"):
+        assert key in s
+    assert len(s["c_rot_segments"]) == 2 and s["c_rot_segments"][0] > s["c_rot_segments"][1]
+    assert any("2-D FEM section" in a for a in s["assumptions"])
+    assert list(curve.to_frame().columns)[:2] == ["speed_rad_s", "torque_N_m"]
+
+
+def test_bad_input(base):
+    with pytest.raises(InputError, match="mesh"):
+        torque_speed_curve(base, mesh="ultra")
+    with pytest.raises(InputError, match="speeds"):
+        torque_speed_curve(base, speeds=[0, -10, 20])
+    with pytest.raises(InputError, match="speeds"):
+        torque_speed_curve(base, speeds=[200, 300, 400])
