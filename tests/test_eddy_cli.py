@@ -56,3 +56,43 @@ def test_study_command_runs_and_resumes(capsys, tmp_path, repo_root):
     ratio = [float(r.split(",")[header.index("c_rot_ratio_to_base")]) for r in rows[1:]]
     assert ratio[0] == 1.0 and ratio[1] < 1.0 < ratio[2]  # 5 mm and 20 mm tall magnets
     assert (tmp_path / "out" / "summary.png").stat().st_size > 1000
+
+
+def test_curve_command_json_files_and_target(capsys, tmp_path, repo_root):
+    design = str(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+    out = tmp_path / "curve"
+    assert main(["eddy", "curve", design, "--out", str(out), "--json", "--mesh", "coarse",
+                 "--speeds", "0:400:21", "--target-damping", "1500"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("c_rot", "r2", "c_rot_segments", "c_trans", "peak_torque", "peak_speed",
+                "linear_velocity_range", "assumptions"):
+        assert key in data
+    assert data["c_trans"] == pytest.approx(100.0**2 * data["c_rot"])
+    assert data["linear_velocity_range"] == pytest.approx([0.0, 1.0])
+    assert data["peak_found"] and 100 < data["peak_speed"] < 400
+    t = data["target"]
+    assert t["ratio_to_target"] == pytest.approx(data["c_trans"] / 1500.0)
+    # r² law: the ratio that meets the target with the same magnets
+    assert t["transmission_ratio_for_target_rad_m"] == pytest.approx(
+        100.0 * (1500.0 / data["c_trans"]) ** 0.5)
+    names = [s["parameter"] for s in t["sensitivities"]]
+    assert {"magnets.gap", "magnets.height", "magnets.segments"} <= set(names)
+    gap = next(s for s in t["sensitivities"] if s["parameter"] == "magnets.gap")
+    assert gap["elasticity"] < 0  # a wider gap lowers the damping
+    assert t["strongest_parameter"] in names and t["strongest_parameter"] != "transmission.ratio"
+    for name in ("torque_speed.csv", "torque_speed.png", "strut_force_velocity.csv",
+                 "summary.json"):
+        assert (out / name).stat().st_size > 100
+    assert main(["eddy", "curve", design, "--out", str(out), "--mesh", "coarse",
+                 "--speeds", "0:400:21"]) == 0
+    text = capsys.readouterr().out
+    assert "c_trans = r² c_rot" in text and "strongest damper parameter" in text
+
+
+def test_curve_command_bad_speeds(capsys, tmp_path, repo_root):
+    design = str(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+    assert main(["eddy", "curve", design, "--out", str(tmp_path), "--speeds", "0:300:x"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: speeds = '0:300:x'")
+    assert main(["eddy", "curve", design, "--out", str(tmp_path), "--speeds", "0,fast"]) == 2
+    assert capsys.readouterr().err.startswith("error: speeds")

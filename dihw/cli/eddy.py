@@ -12,7 +12,7 @@ __all__ = ["group"]
 
 @click.group("eddy")
 def group() -> None:
-    """Eddy-current dampers: assumptions, quasi-3-D low-speed damping, parameter studies."""
+    """Eddy-current dampers: torque-speed curves, quasi-3-D damping, parameter studies."""
 
 
 @group.command("assumptions")
@@ -93,3 +93,66 @@ def study(study: str, out_dir: str, workers: int | None, scheduler: str | None,
                         progress=not no_progress)
     click.echo(f"{outcome.total} cases: {outcome.skipped} already stored, {outcome.ran} run; "
                f"results in {outcome.store}")
+
+
+@group.command("curve")
+@click.argument("design", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
+              help="Output folder: torque_speed.csv/.png, strut_force_velocity.csv, "
+              "summary.json.")
+@click.option("--speeds", default=None,
+              help="Flywheel speeds, rad/s: '0,50,100' or start:stop:count '0:300:31' "
+              "(default 31 speeds 0-300, continued to the peak).")
+@click.option("--mesh", type=click.Choice(["coarse", "normal", "fine"]), default="normal",
+              show_default=True, help="FEM mesh level.")
+@click.option("--target-damping", type=float, default=1500.0, show_default=True,
+              help="Target strut damping, N·s/m.")
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
+def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_damping: float,
+          as_json: bool) -> None:
+    """Torque-speed curve of DESIGN.toml (FEM section x quasi-3-D correction), fits,
+    strut force-velocity curve and the gap to a target damping."""
+    from dihw.eddy import load_design, torque_speed_curve
+    from dihw.eddy.curve_output import parse_speeds
+    from dihw.eddy.target import target_report
+
+    d = load_design(design)
+    sp = parse_speeds(speeds) if speeds is not None else None
+    result = torque_speed_curve(d, sp, mesh=mesh)
+    target = target_report(d, result.c_trans, target_damping)
+    result.save(out_dir, extra={"target": target.to_dict()})
+    if as_json:
+        out = result.summary()
+        out["target"] = target.to_dict()
+        click.echo(json.dumps(_clean(out), indent=2))
+        return
+    lo, hi = result.linear_velocity_range
+    c1, c2 = result.c_rot_segments
+    rows = [
+        (f"c_rot, fit 0-{result.fit_max:g} rad/s", f"{result.c_rot:.5g} N·m·s/rad",
+         f"R² {result.r2:.4f}"),
+        (f"c_rot below / above {result.break_speed:g} rad/s", f"{c1:.5g} / {c2:.5g}",
+         "N·m·s/rad"),
+        ("c_trans = r² c_rot", f"{result.c_trans:.5g} N·s/m", f"r = {result.transmission:.5g} "
+         "rad/m"),
+        ("peak torque", f"{result.peak_torque:.5g} N·m",
+         f"at {result.peak_speed:.4g} rad/s" + ("" if result.peak_found else
+                                                " (not reached: last speed)")),
+        ("strut range of the fit", f"{lo:.4g}-{hi:.4g} m/s", ""),
+        ("correction k = scale x field", f"{result.correction_scale:.4g}",
+         f"= {result.scale:.4g} x {result.field_factor:.4g}"),
+        ("c_rot, quasi-3-D low speed", f"{result.c_rot_quasi3d:.5g} N·m·s/rad", ""),
+        ("energy balance (all speeds)", "ok" if result.energy_balance_ok else "FAILED", ""),
+    ]
+    for name, value, note in rows:
+        click.echo(f"{name:32s} {value:>24s}  {note}")
+    click.echo(f"target {target.target:g} N·s/m: design gives {target.ratio:.3g} x target; "
+               f"transmission ratio for the target {target.ratio_for_target:.4g} rad/m")
+    click.echo("sensitivity of c_trans (quasi-3-D, ~10 % steps), strongest first:")
+    for s in target.sensitivities:
+        reach = "-" if s.value_for_target is None else f"{s.value_for_target:.4g}"
+        click.echo(f"  {s.parameter:28s} value {s.value:<10.4g} d ln c / d ln p "
+                   f"{s.elasticity:+.3g}   value for target (power law) {reach}")
+    click.echo(f"strongest damper parameter: {target.strongest}")
+    click.echo(f"wrote {out_dir}/torque_speed.csv, torque_speed.png, strut_force_velocity.csv, "
+               "summary.json")

@@ -7,7 +7,7 @@ drag per unit depth × radial depth D × r_m is the section torque T_s(Ω). The
 section sees the reaction field of the eddy currents (the peak and the fall
 beyond it) but not what lies outside its plane, so T_s is multiplied by
 
-    k = c_rot,q3d / c_s,      c_s = lim_{Ω→0} T_s / Ω (one extra solve at Ω = 0.01 rad/s),
+    k = c_rot,q3d / c_s,      c_s = lim_{Ω→0} T_s / Ω (one extra solve at Ω = 1 rad/s),
 
 with c_rot,q3d the quasi-3-D disc-plane damping under the 3-D charged-face field
 (:func:`dihw.eddy.design_damping`). Both are low-magnetic-Reynolds limits of
@@ -54,11 +54,18 @@ from dihw.eddy.fit import linear_fit, peak, two_region_fit
 from dihw.eddy.section import MESH_LEVELS, build_section, section_problem
 from dihw.errors import InputError
 
-__all__ = ["DEFAULT_SPEEDS", "SECTION_ASSUMPTIONS", "TorqueSpeedCurve", "torque_speed_curve"]
+__all__ = [
+    "DEFAULT_SPEEDS",
+    "RATE_UNITS",
+    "SECTION_ASSUMPTIONS",
+    "TorqueSpeedCurve",
+    "section_case",
+    "torque_speed_curve",
+]
 
 #: 31 speeds 0–300 rad/s (the study's); continued up to 600 rad/s while the peak is beyond.
 DEFAULT_SPEEDS = np.linspace(0.0, 300.0, 31)
-_PROBE = 0.01  # rad/s: the low-Rm limit of the section
+_PROBE = 1.0  # rad/s: the low-Rm limit of the section (Rm ~ 1e-3 of the peak's)
 _EXTEND_TO = 2.0  # default speeds continue (same step, batches of _BATCH) up to 2x the last
 _BATCH = 4
 
@@ -194,14 +201,16 @@ class TorqueSpeedCurve:
 
         return summary_dict(self)
 
-    def save(self, out_dir: str | os.PathLike[str]) -> dict[str, Path]:
+    def save(self, out_dir: str | os.PathLike[str], extra: dict | None = None,
+             ) -> dict[str, Path]:
         """Write torque_speed.csv, strut_force_velocity.csv, torque_speed.png, summary.json.
 
-        Files are written atomically into ``out_dir`` (created); returns their paths.
+        Files are written atomically into ``out_dir`` (created); ``extra`` is merged into
+        summary.json; returns the paths.
         """
         from dihw.eddy.curve_output import save_curve
 
-        return save_curve(self, out_dir)
+        return save_curve(self, out_dir, extra)
 
 
 def _solve(problem, section, speeds: np.ndarray):
@@ -210,9 +219,25 @@ def _solve(problem, section, speeds: np.ndarray):
     return torque, sweep.energy_balance_error, sweep.all_balanced
 
 
+def _probe_slope(problem, section) -> float:
+    """Low-Rm slope of the section torque, N·m·s/rad, from the eddy loss at ``_PROBE``.
+
+    c = loss D / Ω² (loss per unit depth): the loss is a sum of squares, exact to
+    round-off at any small speed, while the Maxwell-stress drag there is a small
+    difference of large standstill stresses.
+    """
+    from dihw.fem.postprocess import field_at_quadrature
+
+    a, _ = problem.solve_potential(_PROBE * section.r_mean)
+    f = field_at_quadrature(problem, a, _PROBE * section.r_mean)
+    cond = f.sigma > 0
+    loss = float(np.sum(np.where(cond, np.abs(f.J_eddy) ** 2 / np.where(cond, f.sigma, 1.0),
+                                 0.0) * f.dx))
+    return loss * section.depth / _PROBE**2
+
+
 def _low_speed_slope(section, refine: float) -> float:
-    torque, *_ = _solve(section_problem(section, _PROBE, refine=refine), section, [_PROBE])
-    return float(torque[0] / _PROBE)
+    return _probe_slope(section_problem(section, _PROBE, refine=refine), section)
 
 
 def _like_correction(design: EddyDesign, section, refine: float) -> tuple[float, float]:
@@ -234,8 +259,27 @@ def _like_correction(design: EddyDesign, section, refine: float) -> tuple[float,
     return geometry * ff, ff
 
 
+def _ring_curve(design, sp, q, fit_max, break_speed, mesh, elapsed) -> TorqueSpeedCurve:
+    """A complete ring alone: the unrolled section is uniform along x, so A_z = 0 and
+    no EMF drives any current (exact in the section model; no solve needed)."""
+    zero = np.zeros_like(sp)
+    note = ("complete ring: the section is uniform round the circumference, so its field "
+            "is zero and it exerts no torque (exact, no FEM solve); the disc-plane model's "
+            f"c_rot {q.c_rot:.3g} N·m·s/rad is its discretisation of the field's edge")
+    return TorqueSpeedCurve(
+        speeds=sp, torque=zero, torque_section=zero, correction_scale=1.0, scale=1.0,
+        field_factor=1.0, c_rot=0.0, r2=1.0, c_rot_segments=(0.0, 0.0), peak_torque=0.0,
+        peak_speed=0.0, peak_found=False, energy_balance_ok=True,
+        assumptions=[*list_assumptions(design), note, *SECTION_ASSUMPTIONS],
+        transmission=float(build_transmission(design.transmission).ratio),
+        c_rot_quasi3d=float(q.c_rot), c_section=0.0, fit_max=float(fit_max),
+        break_speed=float(break_speed), mesh=mesh, n_dofs=0, solve_time=elapsed,
+        name=design.name, energy_balance_error=zero)
+
+
 def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
-                       fit_max: float = 100.0, break_speed: float = 50.0) -> TorqueSpeedCurve:
+                       fit_max: float = 100.0, break_speed: float = 50.0,
+                       extend: bool | None = None) -> TorqueSpeedCurve:
     """Braking torque of ``design`` against flywheel speed, with fits.
 
     Parameters
@@ -251,6 +295,9 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
         End of the line-through-the-origin fit range, rad/s (the study's 100).
     break_speed : float
         Break of the two-region fit, rad/s (the study's 50).
+    extend : bool, optional
+        Continue evenly spaced speeds past the last one (same step, up to twice it) until
+        the torque falls; default True for the default speeds, False for given ones.
 
     Returns
     -------
@@ -261,23 +308,29 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
     if mesh not in MESH_LEVELS:
         raise InputError("mesh", mesh, f"must be one of {sorted(MESH_LEVELS)}")
     refine = MESH_LEVELS[mesh]
-    default = speeds is None
-    sp = DEFAULT_SPEEDS.copy() if default else np.atleast_1d(np.asarray(speeds, dtype=float))
+    sp = DEFAULT_SPEEDS.copy() if speeds is None else np.atleast_1d(
+        np.asarray(speeds, dtype=float))
+    default = (speeds is None) if extend is None else bool(extend)
     if sp.size < 3 or not np.all(np.isfinite(sp)) or np.any(sp < 0):
         raise InputError("speeds", list(np.round(sp, 6)), "need >= 3 finite speeds >= 0 rad/s")
     sp = np.unique(sp)
+    if default and not np.allclose(np.diff(sp), sp[1] - sp[0], rtol=1e-9, atol=1e-12):
+        raise InputError("speeds", list(np.round(sp, 6)), "extending past the last speed "
+                         "needs evenly spaced speeds")
     if not np.any((sp > 0) & (sp <= fit_max)):
         raise InputError("speeds", float(sp.max()), f"no speed in the fit range 0–{fit_max} rad/s")
     t0 = time.perf_counter()
     section = build_section(design)
     q = design_damping(design)
+    ring = design.magnets is not None and design.magnets.coverage == "ring"
+    if ring and design.coils is None:
+        return _ring_curve(design, sp, q, fit_max, break_speed, mesh, time.perf_counter() - t0)
     # ONE assembly: with default speeds the mesh is fine enough (element Peclet < 1)
     # for twice the last speed, so the search for the peak needs no new problem
     top = float(sp.max()) * (_EXTEND_TO if default else 1.0)
     problem = section_problem(section, top, refine=refine)
-    torque, err, ok = _solve(problem, section, np.concatenate([[_PROBE], sp]))
-    c_s = float(torque[0] / _PROBE)
-    torque, err = torque[1:], err[1:]
+    c_s = _probe_slope(problem, section)
+    torque, err, ok = _solve(problem, section, sp)
     step = float(sp[1] - sp[0]) if default else 0.0
     while default and int(np.argmax(torque)) == sp.size - 1 and sp[-1] + step <= top + 1e-9:
         more = sp[-1] + step * np.arange(1, _BATCH + 1)
@@ -290,7 +343,6 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
     scale = q.quasi3d.scale
     configs = {getattr(design.magnets, "configuration", None),
                getattr(design.coils, "configuration", None)}
-    ring = design.magnets is not None and design.magnets.coverage == "ring"
     if ring or not c_s > 0:
         k, ff, scale = 1.0, 1.0, 1.0
     elif q.c_rot > 0 and math.isfinite(scale) and scale > 0:
@@ -319,3 +371,61 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
         break_speed=float(break_speed), mesh=mesh, n_dofs=int(problem.n_dofs),
         solve_time=time.perf_counter() - t0, name=design.name,
         energy_balance_error=np.asarray(err, dtype=float))
+
+
+#: Unit suffix of each rate of :func:`section_case` in the study summary CSV headers.
+RATE_UNITS = {
+    "c_rot": "N_m_s_rad",
+    "c_rot_low": "N_m_s_rad",
+    "c_rot_high": "N_m_s_rad",
+    "c_trans": "N_s_m",
+    "peak_torque": "N_m",
+    "peak_speed": "rad_s",
+    "c_rot_quasi3d": "N_m_s_rad",
+    "c_section": "N_m_s_rad",
+}
+
+
+def section_case(inputs: dict, speeds: list[float], fit: dict, options: dict) -> dict:
+    """Study evaluator: one case's torque–speed curve from the FEM section (corrected).
+
+    Parameters
+    ----------
+    inputs : dict
+        Validated design (SI numbers), as stored with the case.
+    speeds : list of float
+        Flywheel speeds, rad/s (evenly spaced; continued past the last one to the peak
+        unless ``options["extend"]`` is false).
+    fit : dict
+        ``linear_max`` (rad/s, default 100) and ``break_speed`` (rad/s, default 50).
+    options : dict
+        ``mesh`` ("coarse", "normal" (default), "fine") and ``extend`` (bool, default true).
+
+    Returns
+    -------
+    dict
+        ``rates`` (c_rot and c_rot_low/high N·m·s/rad, r2, c_trans N·s/m, peak torque N·m
+        and speed rad/s, the correction and its parts, energy balance) and ``curve``
+        (speed_rad_s, torque_N_m, torque_section_N_m).
+    """
+    from dihw.eddy.design import parse_design
+    from dihw.units import to_si
+
+    design = parse_design(inputs)
+    hi = to_si(fit.get("linear_max", 100.0), "angular_velocity", "fit.linear_max")
+    brk = to_si(fit.get("break_speed", 50.0), "angular_velocity", "fit.break_speed")
+    c = torque_speed_curve(design, speeds, mesh=str(options.get("mesh", "normal")),
+                           fit_max=hi, break_speed=brk, extend=bool(options.get("extend", True)))
+    rates = {
+        "c_rot": c.c_rot, "r2": c.r2, "c_rot_low": c.c_rot_segments[0],
+        "c_rot_high": c.c_rot_segments[1], "c_trans": c.c_trans,
+        "peak_torque": c.peak_torque, "peak_speed": c.peak_speed, "peak_found": c.peak_found,
+        "linear_velocity_max_m_s": c.linear_velocity_range[1],
+        "correction_scale": c.correction_scale, "scale": c.scale,
+        "field_factor": c.field_factor, "c_rot_quasi3d": c.c_rot_quasi3d,
+        "c_section": c.c_section, "energy_balance_ok": c.energy_balance_ok,
+        "n_dofs": c.n_dofs,
+    }
+    return {"rates": rates,
+            "curve": {"speed_rad_s": c.speeds.tolist(), "torque_N_m": c.torque.tolist(),
+                      "torque_section_N_m": c.torque_section.tolist()}}

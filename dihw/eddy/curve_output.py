@@ -10,7 +10,7 @@ import numpy as np
 
 from dihw.io.atomic import atomic_path, write_json, write_text
 
-__all__ = ["clean_json", "plot_curve", "save_curve", "summary_dict"]
+__all__ = ["clean_json", "parse_speeds", "plot_curve", "save_curve", "summary_dict"]
 
 
 def clean_json(obj):
@@ -100,10 +100,44 @@ def _csv(columns: dict[str, np.ndarray]) -> str:
                                           for row in rows]) + "\n"
 
 
-def save_curve(curve, out_dir: str | os.PathLike[str]) -> dict[str, Path]:
+def parse_speeds(text: str) -> np.ndarray:
+    """Speeds (rad/s) from ``text``: "0,50,100" (values, units allowed) or "0:300:31".
+
+    The second form is start:stop:count (count ≥ 3, evenly spaced, both ends included).
+    """
+    from dihw.errors import InputError
+
+    text = text.strip()
+    if text.count(":") == 2:
+        a, b, n = (p.strip() for p in text.split(":"))
+        try:
+            count = int(n)
+        except ValueError:
+            raise InputError("speeds", text, "start:stop:count needs an integer count") from None
+        if count < 3:
+            raise InputError("speeds", text, "need a count of at least 3")
+        return np.linspace(_speed(a), _speed(b), count)
+    parts = [p.strip() for p in text.split(",") if p.strip()]
+    if not parts:
+        raise InputError("speeds", text, "give comma-separated speeds or start:stop:count")
+    return np.array([_speed(p) for p in parts], dtype=float)
+
+
+def _speed(text: str) -> float:
+    from dihw.units import to_si
+
+    try:
+        return float(text)
+    except ValueError:
+        return to_si(text, "angular_velocity", "speeds")
+
+
+def save_curve(curve, out_dir: str | os.PathLike[str], extra: dict | None = None,
+               ) -> dict[str, Path]:
     """Write torque_speed.csv, strut_force_velocity.csv, torque_speed.png and summary.json.
 
-    ``curve`` is a TorqueSpeedCurve; ``out_dir`` is created if missing.
+    ``curve`` is a TorqueSpeedCurve; ``out_dir`` is created if missing; ``extra``
+    (e.g. the target-damping report) is merged into summary.json.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -116,5 +150,6 @@ def save_curve(curve, out_dir: str | os.PathLike[str]) -> dict[str, Path]:
     paths["strut"] = write_text(out / "strut_force_velocity.csv",
                                 _csv({"velocity_m_s": v, "force_N": f}))
     paths["plot"] = plot_curve(curve, out / "torque_speed.png")
-    paths["summary"] = write_json(out / "summary.json", summary_dict(curve))
+    paths["summary"] = write_json(out / "summary.json",
+                                  clean_json({**summary_dict(curve), **(extra or {})}))
     return paths

@@ -37,6 +37,8 @@ class Evaluator:
 EVALUATORS: dict[str, Evaluator] = {
     "quasi3d": Evaluator("dihw.eddy.study_case:quasi3d_case", "dihw.eddy.design:parse_design",
                          "dihw.eddy.design:EddyDesign", "dihw.eddy.study_case:RATE_UNITS"),
+    "section": Evaluator("dihw.eddy.curve:section_case", "dihw.eddy.design:parse_design",
+                         "dihw.eddy.design:EddyDesign", "dihw.eddy.curve:RATE_UNITS"),
 }
 
 

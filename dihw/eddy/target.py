@@ -1,0 +1,172 @@
+"""How far a design is from a target strut damping, and which parameter moves it most.
+
+Sensitivities are finite differences of c_trans = r² c_rot with the cheap
+quasi-3-D disc-plane model (:func:`dihw.eddy.design_damping`): each parameter
+is stepped by about 10 % (integers by one) inside its feasible range, and the
+elasticity d ln c_trans / d ln p says how strongly it acts. The transmission
+ratio acts exactly as r² (elasticity 2), so the ratio that would meet the
+target with the same magnets is r √(target / c_trans).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from dihw.eddy.damping import design_damping
+from dihw.eddy.design import EddyDesign, build_transmission, parse_design
+from dihw.errors import InputError
+
+__all__ = ["Sensitivity", "TargetReport", "target_report"]
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """One parameter's effect on c_trans.
+
+    Attributes
+    ----------
+    parameter : str
+        Dotted design field (or "transmission.ratio").
+    value, step : float
+        Current value and the finite-difference step (SI units of the parameter).
+    elasticity : float
+        d ln c_trans / d ln p, dimensionless.
+    derivative : float
+        d c_trans / d p, N·s/m per unit of the parameter.
+    value_for_target : float or None
+        Value that would meet the target if c_trans ∝ p^elasticity held that far
+        (None when the elasticity is 0); an indication, not a design.
+    """
+
+    parameter: str
+    value: float
+    step: float
+    elasticity: float
+    derivative: float
+    value_for_target: float | None
+
+
+@dataclass(frozen=True)
+class TargetReport:
+    """The gap to a target damping and the sensitivities, strongest first.
+
+    Attributes
+    ----------
+    target, c_trans : float
+        Target and predicted strut damping, N·s/m.
+    ratio : float
+        c_trans / target, dimensionless.
+    ratio_for_target : float
+        Transmission ratio r (rad/m) that would meet the target with this damper.
+    sensitivities : tuple of Sensitivity
+        Sorted by |elasticity|, largest first.
+    """
+
+    target: float
+    c_trans: float
+    ratio: float
+    ratio_for_target: float
+    sensitivities: tuple[Sensitivity, ...]
+
+    @property
+    def strongest(self) -> str:
+        """The damper parameter (not the transmission) that moves c_trans most."""
+        return next(s.parameter for s in self.sensitivities
+                    if s.parameter != "transmission.ratio")
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (SI units)."""
+        return {"target_damping": self.target, "c_trans": self.c_trans,
+                "ratio_to_target": self.ratio,
+                "transmission_ratio_for_target_rad_m": self.ratio_for_target,
+                "strongest_parameter": self.strongest,
+                "sensitivities": [s.__dict__ for s in self.sensitivities]}
+
+
+def _set(data: dict, dotted: str, value) -> dict:
+    out = dict(data)
+    head, _, rest = dotted.partition(".")
+    out[head] = _set(out[head], rest, value) if rest else value
+    return out
+
+
+def _candidates(design: EddyDesign, data: dict) -> list[tuple[str, float, float]]:
+    """(parameter, value, step) pairs that make sense for this design."""
+    out = []
+    m = design.magnets
+    if m is not None:
+        out += [("magnets.gap", m.gap, 0.1 * m.gap), ("magnets.height", m.height, 0.1 * m.height)]
+        if m.coverage == "partial":
+            out.append(("magnets.segments", float(m.segments), 1.0))
+            fp = data["magnets"]["footprint"]
+            if fp.get("shape", "arc") == "arc" and fp.get("span") is not None:
+                out.append(("magnets.footprint.span", fp["span"], 0.1 * fp["span"]))
+            if fp.get("shape", "arc") == "arc" and fp.get("r_inner") is not None:
+                extent = fp["r_outer"] - fp["r_inner"]
+                # shrink inwards: the base already reaches the bore, so a backward step
+                out.append(("magnets.footprint.r_inner", fp["r_inner"], 0.1 * extent))
+            if fp.get("shape") == "circle" and fp.get("radius") is not None:
+                out.append(("magnets.footprint.radius", fp["radius"], -0.1 * fp["radius"]))
+    c = design.coils
+    if c is not None:
+        if c.ampere_turns is not None:
+            out.append(("coils.ampere_turns", c.ampere_turns, 0.1 * c.ampere_turns))
+        else:
+            out.append(("coils.current", c.current, 0.1 * c.current))
+        out += [("coils.gap", c.gap, 0.1 * c.gap), ("coils.segments", float(c.segments), 1.0)]
+    return out
+
+
+def target_report(design: EddyDesign, c_trans: float, target: float = 1500.0) -> TargetReport:
+    """Gap between ``c_trans`` (N·s/m, e.g. from the curve) and ``target`` (N·s/m).
+
+    Parameters
+    ----------
+    design : EddyDesign
+        The design ``c_trans`` belongs to.
+    c_trans : float
+        Its strut damping, N·s/m.
+    target : float
+        Wanted strut damping, N·s/m (default 1500, the low end of a car's 1500–2000).
+
+    Returns
+    -------
+    TargetReport
+        Sensitivities from the quasi-3-D model, scaled to ``c_trans``.
+    """
+    if not (math.isfinite(target) and target > 0):
+        raise InputError("target_damping", target, "must be > 0 N·s/m")
+    r = build_transmission(design.transmission).ratio
+    data = design.model_dump(exclude_none=True)
+    base = design_damping(design).c_trans
+    sens = []
+    for param, value, step in _candidates(design, data):
+        new = value + step
+        if param.endswith("segments"):
+            new = round(new)
+        try:
+            c_new = design_damping(parse_design(_set(data, param, new))).c_trans
+        except InputError:  # the step leaves the feasible range: try the other side
+            new = value - step if not param.endswith("segments") else None
+            if new is None:
+                continue
+            try:
+                c_new = design_damping(parse_design(_set(data, param, new))).c_trans
+            except InputError:
+                continue
+        dp = float(new) - value
+        if not (base > 0 and c_new > 0):
+            elasticity = math.nan
+        else:
+            elasticity = math.log(c_new / base) / math.log(float(new) / value)
+        deriv = (c_new - base) / dp * (c_trans / base if base > 0 else 1.0)
+        # power law through the two points: c ∝ p^elasticity
+        reach = (value * (target / c_trans) ** (1.0 / elasticity)
+                 if math.isfinite(elasticity) and elasticity != 0 and c_trans > 0 else None)
+        sens.append(Sensitivity(param, float(value), dp, elasticity, deriv, reach))
+    sens.append(Sensitivity("transmission.ratio", r, 0.0, 2.0, 2.0 * c_trans / r,
+                            r * math.sqrt(target / c_trans) if c_trans > 0 else None))
+    sens.sort(key=lambda s: -abs(s.elasticity) if math.isfinite(s.elasticity) else 0.0)
+    ratio_needed = r * math.sqrt(target / c_trans) if c_trans > 0 else math.inf
+    return TargetReport(target, c_trans, c_trans / target, ratio_needed, tuple(sens))
