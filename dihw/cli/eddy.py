@@ -87,12 +87,15 @@ def quasi3d(design: str, refine: float, order: int, field: str, as_json: bool) -
 def study(study: str, out_dir: str, workers: int | None, scheduler: str | None,
           no_progress: bool) -> None:
     """Run (or resume) the parameter study STUDY.toml."""
+    from dihw.eddy.study_report import write_study_report
     from dihw.study import load_study, run_study
 
-    outcome = run_study(load_study(study), out_dir, workers=workers, scheduler=scheduler,
+    spec = load_study(study)
+    outcome = run_study(spec, out_dir, workers=workers, scheduler=scheduler,
                         progress=not no_progress)
+    table = write_study_report(outcome.results, out_dir, title=spec.name)
     click.echo(f"{outcome.total} cases: {outcome.skipped} already stored, {outcome.ran} run; "
-               f"results in {outcome.store}")
+               f"results in {outcome.store}; table {table}")
 
 
 @group.command("curve")

@@ -28,13 +28,12 @@ thin-disc model gives 0. There k = local geometry ∫r² dA / (r_m² A) ×
 the field factor of the same design with opposite poles. A complete ring is
 axisymmetric: no EMF in either model, torque exactly 0.
 
-Mesh. ``mesh="normal"`` (refinement 1 of :func:`dihw.eddy.section.section_problem`,
-P2, graded, about 16 000 unknowns for the base) was chosen with
-:func:`dihw.fem.convergence.curve_convergence` on the rack-and-pinion base:
-levels 0.5/1/2 differ by < 0.05 % in torque at every speed 0–300 rad/s
-(``tests/test_eddy_curve.py`` checks normal against fine to 0.2 %).
-``"coarse"`` (refinement 0.5) is within 0.1 % and used by the trend tests;
-``"fine"`` (2) is for verification.
+Mesh. ``mesh="normal"`` (refinement 0.5 of :func:`dihw.eddy.section.section_problem`:
+P2, graded, 10 000–25 000 unknowns) was chosen with
+:func:`dihw.fem.convergence.curve_convergence` on the rack-and-pinion base over
+refinements 0.5/1/2: normal differs from the next level by 0.02 % at 300 rad/s
+and 0.005 % at 100 rad/s (``tests/test_eddy_curve.py`` checks normal against
+"fine" = 1 to 0.2 %). ``"coarse"`` (0.35) is for the trend tests.
 """
 
 from __future__ import annotations

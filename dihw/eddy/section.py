@@ -229,9 +229,16 @@ def section_problem(section: Section, max_speed: float, refine: float = 1.0,
     hx_max = min(L / (24.0 * refine), pe_cap)
     x_sp = GradedSpacing(min(h_min_x, hx_max), hx_max, growth=0.3 / refine)
     hy_disc = t / (4.0 * refine)
-    y_sp = GradedSpacing(min(hy_disc, s["band"] / (2.0 * refine)), L / 12.0, growth=0.35,
-                         caps=((-0.5 * t, 0.5 * t, hy_disc),))
-    mesh = strip_mesh(L, -section.y_box, section.y_box, section.rects, x_sp, y_sp)
+    hy_band = s["band"] / (4.0 * refine)
+    y_sp = GradedSpacing(min(hy_disc, hy_band), L / 12.0, growth=0.35,
+                         caps=((-0.5 * t, 0.5 * t, hy_disc),
+                               (0.5 * t, 0.5 * t + section.band, hy_band),
+                               (-0.5 * t - section.band, -0.5 * t, hy_band)))
+    # grid lines on each block's centre and opposite it: mirror axes of the sources
+    centres = [0.5 * (r.x0 + r.x1) for r in section.rects if r.x1 - r.x0 < L - 1e-12]
+    lines = sorted({round(c % L, 12) for x in centres for c in (x, x + 0.5 * L)})
+    mesh = strip_mesh(L, -section.y_box, section.y_box, section.rects, x_sp, y_sp,
+                      x_lines=lines)
     bands = [StressBand(("gap_hi",), 0.5 * t, 0.5 * t + section.band),
              StressBand(("gap_lo",), -0.5 * t, -0.5 * t - section.band)]
     return Problem(mesh, section.materials, element=element, motion=Translation(("disc",)),

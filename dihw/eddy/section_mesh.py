@@ -65,13 +65,16 @@ def graded_grid(breaks: Sequence[float], spacing: GradedSpacing,
 
 def strip_mesh(length: float, y_min: float, y_max: float, rects: Sequence[Rect],
                x_spacing: GradedSpacing, y_spacing: GradedSpacing,
-               background: str = "air") -> RegionMesh:
+               background: str = "air", x_lines: Sequence[float] = ()) -> RegionMesh:
     """Mesh the periodic strip 0 ≤ x ≤ ``length``, ``y_min`` ≤ y ≤ ``y_max`` (m).
 
     ``rects`` must lie inside the strip (no wrapping) and not overlap; elements
     outside every rect belong to ``background``. A_z boundaries "bottom" and "top".
     ``x_spacing`` and ``y_spacing`` (:class:`GradedSpacing`) give the grid spacing
-    along and across the strip, graded away from the rectangle edges.
+    along and across the strip, graded away from the rectangle edges. ``x_lines``
+    are extra grid lines (m): put one on every mirror axis of the sources (the mesh
+    is then mirror symmetric about it, and a symmetric field exerts no spurious
+    Maxwell-stress drag at standstill).
     """
     names = [background]
     for r in rects:
@@ -87,8 +90,8 @@ def strip_mesh(length: float, y_min: float, y_max: float, rects: Sequence[Rect],
             if ox > 1e-12 and oy > 1e-12:
                 raise InputError(f"rect {b.name!r}", (b.x0, b.x1, b.y0, b.y1),
                                  f"overlaps rect {a.name!r}")
-    xs = graded_grid([0.0, length] + [c for r in rects for c in (r.x0, r.x1)], x_spacing,
-                     period=length)
+    xs = graded_grid([0.0, length, *x_lines] + [c for r in rects for c in (r.x0, r.x1)],
+                     x_spacing, period=length)
     ys = graded_grid([y_min, y_max] + [c for r in rects for c in (r.y0, r.y1)], y_spacing)
     nx, ny = xs.size, ys.size
     X, Y = np.meshgrid(xs, ys, indexing="ij")

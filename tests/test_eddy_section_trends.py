@@ -1,0 +1,118 @@
+"""Physics trends of the full model (FEM section × quasi-3-D correction), coarse mesh.
+
+Every design below is a variation of the rack-and-pinion base whose unpublished
+magnet dimensions were chosen once; each number is a prediction of the model.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from dihw.eddy import parse_design, torque_speed_curve
+from dihw.eddy.design import build_disc
+from dihw.eddy.layout import build_layout
+from dihw.eddy.materials import get_magnet_material
+from dihw.io.toml_file import load_toml
+
+SPEEDS = [0.0, 25.0, 50.0, 75.0, 100.0]
+
+
+@pytest.fixture(scope="module")
+def base(repo_root):
+    return load_toml(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+
+
+@pytest.fixture(scope="module")
+def coil_base(repo_root):
+    return load_toml(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
+
+
+def _with(data: dict, part: str, **changes) -> dict:
+    out = dict(data)
+    out[part] = {**data[part], **changes}
+    return out
+
+
+def curve(data: dict, speeds=SPEEDS):
+    return torque_speed_curve(parse_design(data), speeds, mesh="coarse")
+
+
+@pytest.fixture(scope="module")
+def ref(base):
+    return curve(base)
+
+
+def test_damping_falls_monotonically_with_gap(base, ref):
+    c = [ref.c_rot] + [curve(_with(base, "magnets", gap=f"{g} mm")).c_rot for g in (4, 6, 10)]
+    assert np.all(np.diff(c) < 0)
+    assert 0.15 < c[-1] / c[0] < 0.4  # 2 -> 10 mm: the study's "smaller gap, more damping"
+
+
+def test_damping_rises_with_height_and_segments(base, ref):
+    h = [curve(_with(base, "magnets", height="5 mm")).c_rot, ref.c_rot,
+         curve(_with(base, "magnets", height="20 mm")).c_rot]
+    assert np.all(np.diff(h) > 0)
+    s = [ref.c_rot] + [curve(_with(base, "magnets", segments=n)).c_rot for n in (2, 4)]
+    assert np.all(np.diff(s) > 0)
+    # two well separated segments are two dampers; four interact (closer, shared return)
+    assert s[1] / s[0] == pytest.approx(2.0, rel=0.05)
+    assert 2.5 < s[2] / s[0] < 4.0
+
+
+def test_like_poles_and_complete_ring_give_a_small_fraction(base, ref):
+    like = curve(_with(base, "magnets", configuration="like"))
+    ring = curve(_with(base, "magnets", coverage="ring"))
+    assert 0 < like.c_rot < 0.1 * ref.c_rot  # field odd through the disc: small
+    assert ring.c_rot == 0.0 and ring.peak_torque == 0.0  # axisymmetric: no EMF at all
+    assert like.energy_balance_ok
+
+
+def test_smco_over_ndfeb_is_the_square_of_the_remanence_ratio(base, ref):
+    smco = curve(_with(base, "magnets", material="SmCo"))
+    br = get_magnet_material("SmCo").remanence / get_magnet_material("NdFeB").remanence
+    # linear in B_r² at low Rm; the recoil permeabilities (1.03 vs 1.10) and the slightly
+    # different reaction field move it by well under 1 %
+    assert smco.c_rot / ref.c_rot == pytest.approx(br**2, rel=0.01)
+
+
+def test_coil_damping_grows_as_current_squared_with_linear_iron(coil_base):
+    c = {i: curve(_with(coil_base, "coils", current=f"{i} A")).c_rot for i in (1, 2, 4)}
+    assert c[2] / c[1] == pytest.approx(4.0, rel=1e-6)
+    assert c[4] / c[1] == pytest.approx(16.0, rel=1e-6)
+    assert curve(_with(coil_base, "coils", current="0 A")).c_rot == 0.0
+    # a ferrite core saturates (capped at its 0.38 T) where iron is still linear
+    f4, f8 = (curve(_with(coil_base, "coils", current=f"{i} A", core="ferrite")).c_rot
+              for i in (4, 8))
+    assert f8 / f4 < 0.5 * 4.0
+
+
+def test_arc_and_circle_close_with_the_difference_from_the_footprint(base, ref):
+    """Equal areas (2564 mm²): the arc reaches further out (a longer torque arm,
+    larger ∫ r² dA) and its currents close over a longer radial extent, so it damps a
+    little more, as in the study. Both models say the same."""
+    circle = _with(base, "magnets", footprint={"shape": "circle", "radius": "28.6 mm",
+                                                "centre_radius": "42.4 mm"})
+    cc = curve(circle)
+    ratio = cc.c_rot / ref.c_rot
+    assert 0.75 < ratio < 1.0
+    assert ratio == pytest.approx(cc.c_rot_quasi3d / ref.c_rot_quasi3d, rel=0.02)
+    arms = []
+    for data in (base, circle):
+        fp = build_layout(parse_design(data), fields=False).regions[0].footprint
+        x, y, w = fp.quadrature(24)
+        arms.append(float(np.sum(w * (x**2 + y**2))))
+        assert fp.area == pytest.approx(2564e-6, rel=3e-3)  # radius rounded to 0.1 mm
+    assert arms[1] < arms[0]
+
+
+def test_peak_reaction_field_speed_scale(base):
+    """The peak sits near the thin-sheet critical speed 2/(μ0 σ t) (per mean radius),
+    moved up by the magnets' finite length: same order, not a tuned number."""
+    c = torque_speed_curve(parse_design(base), mesh="coarse")
+    disc = build_disc(parse_design(base).flywheel)
+    v_c = 2 / (4e-7 * math.pi * disc.material.conductivity * disc.t)
+    r_m = 0.0415
+    assert 1.0 < c.peak_speed * r_m / v_c < 2.5
