@@ -116,3 +116,43 @@ def test_peak_reaction_field_speed_scale(base):
     v_c = 2 / (4e-7 * math.pi * disc.material.conductivity * disc.t)
     r_m = 0.0415
     assert 1.0 < c.peak_speed * r_m / v_c < 2.5
+
+
+def test_section_evaluator_in_a_study(tmp_path, repo_root):
+    import shutil
+
+    from dihw.study import load_study, run_study
+
+    shutil.copy(repo_root / "designs" / "eddy_rack_pinion_base.toml", tmp_path / "base.toml")
+    path = tmp_path / "s.toml"
+    path.write_text('[study]\nname = "fem"\nbase = "base.toml"\nevaluator = "section"\n'
+                    '[speeds]\nmax = "100 rad/s"\ncount = 5\n[options]\nmesh = "coarse"\n'
+                    'extend = false\n[[variations]]\nparameter = "magnets.gap"\n'
+                    'values = ["4 mm"]\n')
+    out = run_study(load_study(path), tmp_path / "out", workers=0, progress=False)
+    assert out.ran == 2
+    base, gap = out.results
+    assert gap.rates["c_rot"] < base.rates["c_rot"]
+    assert base.rates["c_trans"] == pytest.approx(100.0**2 * base.rates["c_rot"])
+    assert base.curve["speed_rad_s"] == pytest.approx([0, 25, 50, 75, 100])
+    assert len(base.curve["torque_N_m"]) == 5 and base.rates["energy_balance_ok"]
+    head = (tmp_path / "out" / "summary.csv").read_text().splitlines()[0]
+    assert "c_rot_N_m_s_rad" in head and "peak_speed_rad_s" in head
+
+
+@pytest.mark.slow
+def test_full_rack_pinion_magnet_study(tmp_path, repo_root):
+    """The whole one-at-a-time study with the section model, 2 workers (about a minute)."""
+    from dihw.eddy.study_report import write_study_report
+    from dihw.study import load_study, run_study
+
+    out = run_study(load_study(repo_root / "fem" / "magnets_rack_pinion.toml"), tmp_path,
+                    workers=2, progress=False)
+    by = {r.label: r.rates for r in out.results}
+    assert len(out.results) == 15 and all(r["energy_balance_ok"] for r in by.values())
+    gaps = [by["base"]["c_rot"]] + [by[f"magnets.gap={g} mm"]["c_rot"] for g in (4, 6, 8, 10)]
+    assert np.all(np.diff(gaps) < 0)
+    assert by["magnets.configuration=like"]["c_rot"] < 0.1 * by["base"]["c_rot"]
+    assert by["magnets.coverage=ring"]["c_rot"] == 0.0
+    table = write_study_report(out.results, tmp_path).read_text()
+    assert "| base | base |" in table and (tmp_path / "curves_magnets_gap.png").exists()

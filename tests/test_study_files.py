@@ -38,6 +38,7 @@ def test_every_study_file_loads_and_expands(repo_root):
         assert len({c.hash for c in cases}) == len(cases)
         assert study.speeds[0] == 0.0 and study.speeds[-1] == pytest.approx(300.0)
         assert len(study.speeds) == 31
+        assert study.spec.study.evaluator == "section"  # real torque-speed curves (FEM)
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))

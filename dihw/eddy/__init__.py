@@ -1,4 +1,17 @@
-"""Eddy-current dampers around a conducting flywheel: designs, low-speed models, fits."""
+"""Eddy-current dampers around a conducting flywheel: designs, torque–speed curves, fits.
+
+* :func:`torque_speed_curve` — the full model: the 2-D FEM section through the
+  footprints, unrolled round the circumference (:mod:`dihw.eddy.section`), scaled
+  once per design to the quasi-3-D low-speed damping (:mod:`dihw.eddy.curve`
+  explains the correction k = scale × field factor). Peak and fall included.
+* :func:`design_damping` — the quasi-3-D disc-plane model alone (low speed).
+* :func:`dihw.eddy.target.target_report` — gap to a target strut damping and
+  finite-difference sensitivities.
+* study evaluators "section" (FEM) and "quasi3d" (cheap) for :mod:`dihw.study`.
+
+Known limits: the reaction field (peak speed) is the section's, not 3-D; like
+poles use a through-thickness closure assumption; coils are low (small cores).
+"""
 
 from dihw.eddy.assumptions import list_assumptions
 from dihw.eddy.curve import TorqueSpeedCurve, torque_speed_curve

@@ -2,7 +2,8 @@
 
 The curve is the low-speed line T = c_rot Ω at the study's speeds: exact for
 the disc-plane model, which holds below the torque peak only. The FEM section
-model will register its own evaluator with the same signature.
+model's evaluator, with real torque–speed curves, is
+:func:`dihw.eddy.curve.section_case` (registered as "section", used by ``fem/``).
 """
 
 from __future__ import annotations
