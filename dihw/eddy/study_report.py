@@ -37,7 +37,8 @@ def _num(x, fmt: str) -> str:
 
 
 def study_table(results, title: str = "") -> str:
-    """Markdown table of ``results`` (stored cases): c_rot, ratio to base, c_trans, peak."""
+    """Markdown table of ``results`` (stored cases) headed by ``title``: c_rot, ratio to
+    base, c_trans, peak and R² per case."""
     base = next((r for r in results if r.label == "base"), None)
     ref = base.rates.get("c_rot") if base is not None else None
     lines = [f"**{title}**", ""] if title else []
