@@ -26,12 +26,15 @@ def cli() -> None:
 
 def _register() -> None:
     from dihw.cli import eddy, fem, flywheel, rig, vehicle
+    from dihw.cli import run as run_cli
 
     cli.add_command(flywheel.group)
     cli.add_command(fem.group)
     cli.add_command(eddy.group)
     cli.add_command(rig.group)
     cli.add_command(vehicle.group)
+    cli.add_command(run_cli.run_command)
+    cli.add_command(run_cli.optimise_command)
 
 
 _register()

@@ -1,0 +1,263 @@
+"""``dihw optimise``: NSGA-II over flywheel + magnets, the Pareto set, the chosen design's run.
+
+Writes into OUT: ``candidates.csv`` (every evaluated design), ``pareto.csv``,
+``pareto.png``, ``chosen_project.toml`` (the project with the chosen design
+inline), ``optimise_report.html``/``.md``, and the chosen design's full
+``dihw run`` under ``OUT/chosen/`` (FEM curve and vehicle included).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dihw.io.atomic import write_text
+from dihw.pipeline.cache import StageCache
+from dihw.pipeline.optimise import (
+    Variable,
+    candidate_design,
+    default_workers,
+    design_variables,
+    evaluate_many,
+    objective_arrays,
+)
+from dihw.pipeline.project import OptimiseSection, Project, load_project
+from dihw.pipeline.report import Figure, Report, Section, Table
+
+__all__ = ["OptimiseResult", "run_optimise"]
+
+
+@dataclass(frozen=True)
+class OptimiseResult:
+    """Candidates, the Pareto set, the chosen design and the chosen design's run."""
+
+    candidates: list[dict[str, Any]]
+    pareto: list[dict[str, Any]]
+    chosen: dict[str, Any]
+    met: bool
+    project_file: Path
+    report: Path
+    run: Any
+
+
+def _pareto(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    ok = [r for r in rows if r["ok"] and r["feasible"]]
+    front = [r for r in ok if not any(
+        (o["mass"] <= r["mass"] and o["target_miss"] <= r["target_miss"])
+        and (o["mass"] < r["mass"] or o["target_miss"] < r["target_miss"]) for o in ok)]
+    uniq = {(round(r["mass"], 12), round(r["target_miss"], 12)): r for r in front}
+    return sorted(uniq.values(), key=lambda r: r["mass"])
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int | float):
+        return repr(v)
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def _toml(data: dict[str, Any], prefix: str = "") -> str:
+    flat = [f"{k} = {_toml_value(v)}" for k, v in data.items()
+            if v is not None and not isinstance(v, dict)]
+    lines = ([f"[{prefix}]"] if prefix and flat else []) + flat
+    for k, v in data.items():
+        if isinstance(v, dict):
+            sub = _toml(v, f"{prefix}.{k}" if prefix else k)
+            if sub:
+                lines += ["", sub]
+    return "\n".join(lines)
+
+
+def _chosen_project(project: Project, design: dict[str, Any]) -> dict[str, Any]:
+    from dihw.io.toml_file import load_toml
+
+    data = load_toml(project.path)
+    data["design"] = {k: v for k, v in design.items() if k != "name"}
+    data["car"] = dict(data["car"])
+    data["car"]["file"] = str((project.path.parent / data["car"]["file"]).resolve())
+    data.pop("optimise", None)
+    data["name"] = f"{project.name} (optimised)"
+    return data
+
+
+def _plot(rows: list[dict[str, Any]], front: list[dict[str, Any]], chosen: dict[str, Any],
+          tol: float, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ok = [r for r in rows if r["ok"]]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.scatter([r["mass"] for r in ok], [100 * r["target_miss"] for r in ok], s=12,
+               c=["tab:blue" if r["feasible"] else "tab:grey" for r in ok], alpha=0.6,
+               label="candidates (grey: stress fails)")
+    ax.plot([r["mass"] for r in front], [100 * r["target_miss"] for r in front], "o-",
+            color="tab:orange", label="Pareto set")
+    ax.plot([chosen["mass"]], [100 * chosen["target_miss"]], "*", ms=16, color="tab:red",
+            label="chosen")
+    ax.axhline(100 * tol, color="k", ls=":", lw=0.8, label="tolerance")
+    ax.set_yscale("log")
+    ax.set_xlabel("device mass (flywheel + magnets) [kg]")
+    ax.set_ylabel("worst target miss max(|b/b*−1|, |c/c*−1|) [%]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.PathLike[str], *,
+                 pop_size: int | None = None, generations: int | None = None,
+                 seed: int | None = None, workers: int | None = None,
+                 scheduler: str | None = None, run_chosen: bool = True,
+                 log: Callable[[str], None] | None = print) -> OptimiseResult:
+    """Optimise a project's flywheel and magnets together, then run the chosen design.
+
+    Parameters
+    ----------
+    project : Project or path
+        The project (its ``[optimise]`` section gives defaults for the settings below).
+    out_dir : path
+        Output folder (candidate cache under ``.cache``; the chosen run under ``chosen/``).
+    pop_size, generations, seed : int, optional
+        NSGA-II population, generations and seed.
+    workers : int, optional
+        Local processes (default: CPU count, at most 4).
+    scheduler : str, optional
+        Dask distributed scheduler address for the evaluations.
+    run_chosen : bool
+        Run the chosen design through :func:`~dihw.pipeline.run.run_project`.
+    log : callable, optional
+        Receives progress lines.
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    if not isinstance(project, Project):
+        project = load_project(project)
+    say = log or (lambda _s: None)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    opt = project.optimise or OptimiseSection()
+    pop_size = pop_size or opt.pop_size
+    generations = generations or opt.generations
+    seed = opt.seed if seed is None else seed
+    workers = workers or default_workers()
+    base = project.design.model_dump(mode="json")
+    variables: list[Variable] = design_variables(base, project.bounds or {})
+    tg = project.targets
+    targets = {"inertance": tg.inertance, "damping": tg.damping, "strut_speed": tg.strut_speed}
+    cache = StageCache(out / ".cache")
+    rows: list[dict[str, Any]] = []
+    gen = [0]
+
+    class _Problem(Problem):
+        def __init__(self) -> None:
+            super().__init__(n_var=len(variables), n_obj=2, n_ieq_constr=1,
+                             xl=np.array([v.low for v in variables]),
+                             xu=np.array([v.high for v in variables]))
+
+        def _evaluate(self, x, out_, *args, **kwargs):
+            designs = [candidate_design(base, variables, xi) for xi in x]
+            computed = [0]
+            res = evaluate_many(designs, targets, cache, workers=workers, scheduler=scheduler,
+                                on_done=lambda n: computed.__setitem__(0, n))
+            gen[0] += 1
+            say(f"[optimise] generation {gen[0]}/{generations}: {len(designs)} designs, "
+                f"{computed[0]} computed, {len(designs) - computed[0]} cached")
+            for xi, d, r in zip(x, designs, res, strict=True):
+                row = {v.name: (round(float(a)) if v.integer else float(a))
+                       for v, a in zip(variables, xi, strict=True)}
+                row |= {k: r.get(k, math.nan) for k in ("inertance", "c_trans", "c_rot",
+                                                         "flywheel_mass", "magnet_mass", "mass",
+                                                         "stress_margin", "target_miss")}
+                row["ok"] = r["ok"]
+                row["feasible"] = bool(r["ok"] and r["stress_margin"] >= tg.safety_factor)
+                row["reason"] = r.get("reason", "")
+                row["design"] = d
+                rows.append(row)
+            out_["F"], out_["G"] = objective_arrays(res, tg.safety_factor)
+
+    say(f"[optimise] NSGA-II: {len(variables)} variables "
+        f"({', '.join(v.name for v in variables)}), population {pop_size}, "
+        f"{generations} generations, seed {seed}, "
+        + (f"Dask scheduler {scheduler}" if scheduler else f"{workers} worker(s)"))
+    minimize(_Problem(), NSGA2(pop_size=pop_size), ("n_gen", generations), seed=seed,
+             verbose=False)
+    front = _pareto(rows)
+    tol = min(tg.inertance_tolerance_pct, tg.damping_tolerance_pct) / 100.0
+    meeting = [r for r in front if r["target_miss"] <= tol]
+    pool = meeting or front or [r for r in rows if r["ok"]]
+    chosen = (min(pool, key=lambda r: r["mass"]) if meeting
+              else min(pool, key=lambda r: r["target_miss"]))
+    met = bool(meeting)
+    import pandas as pd
+
+    cols = [v.name for v in variables] + ["inertance", "c_trans", "c_rot", "flywheel_mass",
+                                           "magnet_mass", "mass", "stress_margin",
+                                           "target_miss", "ok", "feasible", "reason"]
+    pd.DataFrame([{c: r[c] for c in cols} for r in rows]).to_csv(out / "candidates.csv",
+                                                                 index=False)
+    pd.DataFrame([{c: r[c] for c in cols} for r in front]).to_csv(out / "pareto.csv",
+                                                                  index=False)
+    _plot(rows, front, chosen, tol, out / "pareto.png")
+    proj_file = out / "chosen_project.toml"
+    write_text(proj_file, f"# written by dihw optimise from {project.path}\n"
+               + _toml(_chosen_project(project, chosen["design"])) + "\n")
+    say(f"[optimise] chosen: mass {chosen['mass']:.4g} kg, b {chosen['inertance']:.4g} kg, "
+        f"c {chosen['c_trans']:.4g} N·s/m (targets "
+        f"{'met' if met else 'NOT met'} within {100 * tol:g} %)")
+    run = None
+    if run_chosen:
+        from dihw.pipeline.run import run_project
+
+        say("[optimise] running the chosen design through the pipeline (FEM curve, car)")
+        run = run_project(proj_file, out / "chosen", log=log)
+    report = _report(project, variables, rows, front, chosen, met, tol, out, run, seed)
+    say(f"optimisation report: {report}")
+    return OptimiseResult(rows, front, chosen, met, proj_file, report, run)
+
+
+def _report(project: Project, variables: list[Variable], rows: list[dict[str, Any]],
+            front: list[dict[str, Any]], chosen: dict[str, Any], met: bool, tol: float,
+            out: Path, run: Any, seed: int) -> Path:
+    names = [v.name for v in variables]
+    unit = {"segments": "", "span": " [rad]"}
+    cols = (*[f"{n}{unit.get(n, ' [m]')}" for n in names], "b [kg]", "c_trans [N·s/m]",
+            "mass [kg]", "stress margin", "target miss [%]")
+
+    def line(r):
+        return (*[r[n] for n in names], r["inertance"], r["c_trans"], r["mass"],
+                r["stress_margin"], 100 * r["target_miss"])
+
+    tg = project.targets
+    paras = [f"NSGA-II over {', '.join(names)}: {len(rows)} candidates evaluated with the "
+             "quasi-3-D low-speed damping (cached per design); the FEM torque–speed curve was "
+             "computed only for the chosen design.",
+             f"Targets: b = {tg.inertance:g} kg, c = {tg.damping:g} N·s/m within "
+             f"{100 * tol:g} %; stress margin ≥ {tg.safety_factor:g}. Chosen: the least mass "
+             + ("meeting both." if met else "— NO candidate met both; the least miss is shown.")]
+    if run is not None:
+        fem_c = run.results["eddy"]["c_trans"]
+        paras.append(f"Chosen design through the pipeline: FEM-curve c_trans = {fem_c:.4g} "
+                     f"N·s/m (loop model {chosen['c_trans']:.4g} N·s/m); its report: "
+                     f"{os.path.relpath(run.html, out)}")
+    sec = Section("Concurrent design of flywheel and magnets", tuple(paras),
+                  (Table(cols, (line(chosen),), "chosen design"),
+                   Table(cols, tuple(line(r) for r in front), "Pareto set (feasible)")),
+                  (Figure(out / "pareto.png", "Mass against the worst target miss"),))
+    rep = Report(f"dihw optimise: {project.name}", (sec,),
+                 {"seed": seed, "candidates": len(rows)})
+    rep.write_markdown(out / "optimise_report.md")
+    return rep.write_html(out / "optimise_report.html")

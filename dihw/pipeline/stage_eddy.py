@@ -1,0 +1,129 @@
+"""Stage 2: the eddy-current torque–speed curve, the strut force–velocity curve and fitted c.
+
+The curve is :func:`dihw.eddy.curve.torque_speed_curve` (the FEM 2-D section
+model scaled by the quasi-3-D correction) at flywheel speeds 0..r·v_max, so
+the strut curve covers strut speeds 0..v_max. The damping is the study's fit:
+a line through the origin over 0..``linear_max_speed`` rad/s, c_trans = r² c_rot.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dihw.eddy.design import EddyDesign, build_transmission, parse_design
+from dihw.eddy.fit import linear_fit, write_strut_csv
+from dihw.pipeline.project import Project
+
+__all__ = ["curve_result", "eddy_inputs", "run_eddy"]
+
+
+def eddy_inputs(project: Project, upstream: dict[str, dict]) -> dict[str, Any]:
+    """JSON inputs: the design with the stage-1 flywheel, and the ``[eddy]`` settings."""
+    return {"design": upstream["flywheel"]["design"], "eddy": project.raw["eddy"]}
+
+
+def curve_result(design: EddyDesign, *, max_strut_velocity: float, points: int, mesh: str,
+                 linear_max_speed: float, out_dir: Path) -> dict[str, Any]:
+    """One design's curve, fit and strut curve as JSON; CSV/PNG files into ``out_dir``.
+
+    Parameters
+    ----------
+    design : EddyDesign
+        The damper design.
+    max_strut_velocity : float
+        Highest strut speed the curve must cover, m/s.
+    points : int
+        Number of speeds (including 0).
+    mesh : str
+        FEM mesh level of the section model.
+    linear_max_speed : float
+        Upper end of the linear fit, rad/s.
+    out_dir : Path
+        Where the curve's files go.
+    """
+    from dihw.eddy.curve import torque_speed_curve
+
+    tr = build_transmission(design.transmission)
+    speeds = np.linspace(0.0, float(tr.flywheel_speed(max_strut_velocity)), points)
+    curve = torque_speed_curve(design, speeds, mesh=mesh)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    curve.save(out_dir)
+    fit = linear_fit(curve.speeds, curve.torque, max_speed=linear_max_speed)
+    velocity, force = curve.strut_curve()
+    write_strut_csv(out_dir / "strut_curve.csv", curve.speeds, curve.torque, tr)
+    r = float(tr.ratio)
+    return {
+        "speeds_rad_s": np.asarray(curve.speeds, dtype=float).tolist(),
+        "torque_N_m": np.asarray(curve.torque, dtype=float).tolist(),
+        "torque_section_N_m": np.asarray(curve.torque_section, dtype=float).tolist(),
+        "velocity_m_s": np.asarray(velocity, dtype=float).tolist(),
+        "force_N": np.asarray(force, dtype=float).tolist(),
+        "correction_scale": float(curve.correction_scale),
+        "c_rot": fit.c, "r2": fit.r2, "c_trans": r * r * fit.c, "ratio": r,
+        "c_rot_curve": float(curve.c_rot), "r2_curve": float(curve.r2),
+        "linear_max_speed": linear_max_speed,
+        "linear_velocity_range": [0.0, linear_max_speed / r],
+        "peak_torque": float(curve.peak_torque), "peak_speed": float(curve.peak_speed),
+        "energy_balance_ok": bool(curve.energy_balance_ok),
+        "assumptions": [str(a) for a in curve.assumptions],
+    }
+
+
+def _plot(res: dict[str, Any], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    s = np.asarray(res["speeds_rad_s"])
+    a1.plot(s, res["torque_N_m"], "o-", label="quasi-3-D corrected")
+    a1.plot(s, res["torque_section_N_m"], "s--", alpha=0.6, label="2-D section (FEM)")
+    a1.plot(s, res["c_rot"] * s, "k:", label=f"fit c_rot = {res['c_rot']:.4g} N·m·s/rad")
+    a1.axvline(res["linear_max_speed"], color="grey", lw=0.8)
+    a1.set_xlabel("flywheel speed [rad/s]")
+    a1.set_ylabel("braking torque [N·m]")
+    a1.legend(fontsize=8)
+    v = np.asarray(res["velocity_m_s"])
+    a2.plot(v, res["force_N"], "o-", label="strut curve F = rT, v = Ω/r")
+    a2.plot(v, res["c_trans"] * v, "k:", label=f"c_trans = {res['c_trans']:.4g} N·s/m")
+    a2.set_xlabel("strut velocity [m/s]")
+    a2.set_ylabel("damper force [N]")
+    a2.legend(fontsize=8)
+    for ax in (a1, a2):
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:
+    """Compute stage 2 into ``out_dir``; returns the curve, fit and checks as JSON."""
+    design = parse_design(upstream["flywheel"]["design"], where="flywheel stage design")
+    e = project.eddy
+    res = curve_result(design, max_strut_velocity=e.max_strut_velocity, points=e.points,
+                       mesh=e.mesh, linear_max_speed=e.linear_max_speed, out_dir=out_dir)
+    from dihw.eddy.assumptions import list_assumptions
+
+    res["design_assumptions"] = list_assumptions(design)
+    _plot(res, out_dir / "eddy_curve.png")
+    res["figure"] = "eddy_curve.png"
+    res["strut_csv"] = "strut_curve.csv"
+    tg = project.targets
+    err = 100.0 * (res["c_trans"] - tg.damping) / tg.damping
+    res["damping_error_pct"] = err
+    res["checks"] = [
+        {"name": "damping target", "passed": abs(err) <= tg.damping_tolerance_pct,
+         "detail": f"c_trans = r²c_rot = {res['c_trans']:.4g} N·s/m vs target "
+                   f"{tg.damping:.4g} N·s/m ({err:+.3g} %, tolerance "
+                   f"±{tg.damping_tolerance_pct:g} %)"},
+        {"name": "linear fit quality", "passed": res["r2"] >= 0.95,
+         "detail": f"R² = {res['r2']:.4f} over 0–{e.linear_max_speed:g} rad/s "
+                   f"(0–{res['linear_velocity_range'][1]:.3g} m/s at the strut); required ≥ 0.95"},
+        {"name": "eddy energy balance", "passed": res["energy_balance_ok"],
+         "detail": "FEM torque × speed equals the Joule loss (curve.energy_balance_ok)"},
+    ]
+    return res

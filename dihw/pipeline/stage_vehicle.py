@@ -1,0 +1,226 @@
+"""Stage 4: the quarter car with the damper-inerter, against the reference car.
+
+Variants, each on every road of the project (fixed-step DP5, the study's
+conventions):
+
+* ``reference``: the car file as it is (its damper c, no inerter);
+* ``linear``: inertance b = r² J and damping c_trans (plus the car's c when
+  ``car.damper = "parallel"``) — also solved exactly (Lyapunov) on the ISO road;
+* ``nonlinear``: the real force–velocity table of the eddy damper (mirrored
+  as an odd function) with the inerter b;
+* ``free_play`` / ``switching`` when ``[options]`` asks: the table damper with
+  the free-play inerter (b on when |z_r| ≥ a) or the switchable-inerter law;
+* ``skyhook`` with coils: two-state skyhook between the damping the coils
+  really give at their lowest and highest current.
+
+Reported: RMS body acceleration, dynamic tyre load and suspension deflection
+and their changes against the reference; step transients; the largest strut
+speed each variant reaches (checked against the curve's range and the linear range).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dihw.pipeline.project import Project
+from dihw.vehicle.controllers import FreePlayInerter, Hybrid, SwitchableInerter
+from dihw.vehicle.damper_curve import ForceVelocityTable
+from dihw.vehicle.linear import stationary_rms
+from dihw.vehicle.metrics import response_metrics
+from dihw.vehicle.parameters import QuarterCar
+from dihw.vehicle.quarter_car_sim import simulate_quarter_car
+from dihw.vehicle.roads import Road, StepRoad, iso8608_road
+
+__all__ = ["METRICS", "build_roads", "run_vehicle", "vehicle_inputs"]
+
+METRICS = ("rms_acceleration", "rms_tyre_load", "rms_deflection")
+
+
+def vehicle_inputs(project: Project, upstream: dict[str, dict], keys: dict[str, str]
+                   ) -> dict[str, Any]:
+    """JSON inputs: car, roads, options, targets and the keys of the stages it uses."""
+    return {"car": project.raw["car"], "roads": project.raw["roads"],
+            "options": project.raw["options"], "targets": project.raw["targets"],
+            "upstream": {k: keys[k] for k in ("flywheel", "eddy", "coils") if k in keys}}
+
+
+def build_roads(project: Project) -> dict[str, tuple[Road, float]]:
+    """The project's roads by name, each with its forward speed (m/s)."""
+    roads: dict[str, tuple[Road, float]] = {}
+    if project.roads.step is not None:
+        speed = project.roads.random.speed if project.roads.random else 20.0
+        roads["step"] = (StepRoad(height=project.roads.step.height), speed)
+    r = project.roads.random
+    if r is not None:
+        roads["random"] = (iso8608_road(r.road_class, convention=r.convention, seed=r.seed),
+                           r.speed)
+    return roads
+
+
+def _car(base: QuarterCar, **kw: Any) -> QuarterCar:
+    params = {n: float(getattr(base, n)[0]) for n in ("m_s", "m_u", "k", "c", "k_t", "b")}
+    return QuarterCar(**(params | kw))
+
+
+def _variants(project: Project, up: dict[str, dict]) -> dict[str, tuple[QuarterCar, Any]]:
+    base = project.vehicle.car
+    c_car = float(base.c[0])
+    parallel = project.car.damper == "parallel"
+    extra = c_car if parallel else 0.0
+    b = up["flywheel"]["inertance"]
+    eddy = up["eddy"]
+    v = np.asarray(eddy["velocity_m_s"])
+    f = np.asarray(eddy["force_N"]) + extra * v
+    table = ForceVelocityTable(v, f)
+    out: dict[str, tuple[QuarterCar, Any]] = {
+        "reference": (_car(base, b=0.0), None),
+        "linear": (_car(base, b=b, c=eddy["c_trans"] + extra), None),
+        "nonlinear": (_car(base, b=b, damper_curve=table), None),
+    }
+    opt = project.options
+    if opt.free_play is not None:
+        out["free_play"] = (_car(base, b=b, damper_curve=table),
+                            FreePlayInerter(b_on=b, a=opt.free_play))
+    if opt.switching:
+        out["switching"] = (_car(base, b=b, damper_curve=table), SwitchableInerter(b_on=b))
+    if "coils" in up:
+        lo, hi = up["coils"]["c_min"] + extra, up["coils"]["c_max"] + extra
+        out["skyhook"] = (_car(base, b=b, c=hi),
+                          Hybrid(c_min=lo, c_max=hi, c_sky=hi, name="skyhook"))
+    return out
+
+
+def _plot_step(histories: dict[str, Any], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for name, r in histories.items():
+        axes[0].plot(r.t, r.z_s[:, 0], label=name)
+        axes[1].plot(r.t, r.a_s[:, 0], label=name)
+        axes[2].plot(r.t, r.tyre_load[:, 0], label=name)
+    axes[0].set_ylabel("body z_s [m]")
+    axes[1].set_ylabel("body acceleration [m/s²]")
+    axes[2].set_ylabel("dynamic tyre load [N]")
+    axes[2].set_xlabel("time [s]")
+    axes[0].legend(fontsize=8, ncol=3)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _plot_changes(rows: list[dict[str, Any]], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    roads = sorted({r["road"] for r in rows})
+    fig, axes = plt.subplots(1, len(roads), figsize=(5 * len(roads), 4), squeeze=False)
+    labels = {"rms_acceleration": "body acc.", "rms_tyre_load": "tyre load",
+              "rms_deflection": "deflection"}
+    for ax, road in zip(axes[0], roads, strict=True):
+        sel = [r for r in rows if r["road"] == road and r["variant"] != "reference"]
+        x = np.arange(len(METRICS))
+        w = 0.8 / max(len(sel), 1)
+        for i, r in enumerate(sel):
+            ax.bar(x + i * w, [r[f"change_{m}_pct"] for m in METRICS], w, label=r["variant"])
+        ax.set_xticks(x + 0.4 - w / 2, [labels[m] for m in METRICS])
+        ax.axhline(0, color="k", lw=0.8)
+        ax.set_ylabel("change against the reference car [%]")
+        ax.set_title(f"{road} road")
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:
+    """Simulate every variant on every road; JSON result with rows, exact RMS and checks."""
+    variants = _variants(project, upstream)
+    opt = project.options
+    rows: list[dict[str, Any]] = []
+    step_histories: dict[str, Any] = {}
+    vmax: dict[str, float] = {}
+    v_lin = upstream["eddy"]["linear_velocity_range"][1]
+    p99_random: dict[str, float] = {}
+    for road_name, (road, speed) in build_roads(project).items():
+        step = road.height if isinstance(road, StepRoad) else None
+        ref = None
+        for name, (car, controller) in variants.items():
+            r = simulate_quarter_car(car, road, controller=controller, speed=speed,
+                                     duration=opt.duration, dt=opt.dt)
+            m = response_metrics(r, window=(0.0, opt.duration), step_height=step)
+            row = {"road": road_name, "variant": name} | {
+                k: float(np.asarray(val)[0]) for k, val in m.items()}
+            v_r = np.abs(r.v_u[:, 0] - r.v_s[:, 0])
+            row["max_strut_speed"] = float(v_r.max())
+            vmax[name] = max(vmax.get(name, 0.0), row["max_strut_speed"])
+            if road_name == "random":
+                p99_random[name] = float(np.percentile(v_r, 99))
+            if name == "reference":
+                ref = row
+            for k in METRICS:
+                row[f"change_{k}_pct"] = 100.0 * (row[k] - ref[k]) / ref[k]
+            rows.append(row)
+            if road_name == "step":
+                step_histories[name] = r
+                frame = r.to_frame(0)
+                frame.to_csv(out_dir / f"step_{name}.csv", index=False)
+    exact = {}
+    if project.roads.random is not None:
+        rr = project.roads.random
+        for name in ("reference", "linear"):
+            got = stationary_rms(variants[name][0], road_class=rr.road_class,
+                                 convention=rr.convention, speed=rr.speed)
+            exact[name] = {k: float(v[0]) for k, v in got.items()}
+        ref_e = exact["reference"]
+        exact["linear"] |= {f"change_{k}_pct": 100.0 * (exact["linear"][k] - ref_e[k]) / ref_e[k]
+                            for k in METRICS}
+    figures = {}
+    if step_histories:
+        _plot_step(step_histories, out_dir / "step_response.png")
+        figures["step"] = "step_response.png"
+    _plot_changes(rows, out_dir / "rms_changes.png")
+    figures["changes"] = "rms_changes.png"
+    import pandas as pd
+
+    pd.DataFrame(rows).to_csv(out_dir / "vehicle_metrics.csv", index=False)
+    return {"rows": rows, "exact": exact, "figures": figures,
+            "variants": {k: {"b": float(c.b[0]), "c": float(c.c[0]),
+                             "table_damper": c.damper_curve is not None,
+                             "controller": "passive" if ctl is None else ctl.name}
+                         for k, (c, ctl) in variants.items()},
+            "max_strut_speed": vmax, "p99_random_strut_speed": p99_random,
+            "checks": _checks(project, upstream, vmax, p99_random, v_lin)}
+
+
+def _checks(project: Project, up: dict[str, dict], vmax: dict[str, float],
+            p99: dict[str, float], v_lin: float) -> list[dict[str, Any]]:
+    curve_top = float(up["eddy"]["velocity_m_s"][-1])
+    used = max(v for k, v in vmax.items() if k != "reference")
+    out = [{"name": "speed range of the damper curve", "passed": used <= curve_top,
+            "detail": f"largest strut speed in the simulations {used:.3g} m/s vs the curve's "
+                      f"0–{curve_top:.3g} m/s (beyond it the table is extrapolated linearly)"}]
+    lim = project.targets.max_flywheel_speed
+    if lim is not None:
+        omega = used * up["flywheel"]["ratio"]
+        out.append({"name": "flywheel speed in the simulations", "passed": omega <= lim,
+                    "detail": f"peak {omega:.4g} rad/s ({omega * 30 / math.pi:.4g} rpm) vs "
+                              f"limit {lim:.4g} rad/s"})
+    if "nonlinear" in p99:
+        out.append({"name": "linear range on the random road",
+                    "passed": p99["nonlinear"] <= v_lin,
+                    "detail": f"99th percentile strut speed {p99['nonlinear']:.3g} m/s vs the "
+                              f"fit's linear range 0–{v_lin:.3g} m/s (the linearised model "
+                              "holds there)"})
+    return out
