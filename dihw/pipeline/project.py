@@ -25,7 +25,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 from pydantic import Field
 
@@ -48,6 +48,8 @@ __all__ = [
     "load_project",
     "parse_project",
 ]
+
+M = TypeVar("M")
 
 REQUIRED = ("design", "car", "roads", "targets")
 KNOWN = {"name", *REQUIRED, "eddy", "coils", "options", "optimise"}
@@ -171,6 +173,15 @@ class Project:
         return self.design.coils is not None and self.coils is not None
 
 
+def _section(model: type[M], data: Any, where: str, name: str) -> M:
+    """Validate one section; fields are named ``file:section.key``."""
+    try:
+        return validate(model, data, f"{where}:{name}")
+    except InputError as exc:
+        field = exc.field.replace(f"{where}:{name}:", f"{where}:{name}.", 1)
+        raise InputError(field, exc.value, exc.reason) from None
+
+
 def _resolve(base: Path, name: str) -> Path:
     p = Path(name)
     return p if p.is_absolute() else base / p
@@ -235,7 +246,7 @@ def parse_project(data: dict[str, Any], path: str | os.PathLike[str]) -> Project
             raise InputError(f"{where}:design.sizing", sizing.mechanism,
                              f"mechanism differs from the design's transmission "
                              f"{design.transmission.kind!r}")
-    car = validate(CarSection, data["car"], f"{where}:car")
+    car = _section(CarSection, data["car"], where, "car")
     car_path = _resolve(base, car.file)
     car_data = load_toml(car_path)
     if "full_car" in car_data:
@@ -250,19 +261,19 @@ def parse_project(data: dict[str, Any], path: str | os.PathLike[str]) -> Project
     if vehicle.car.damper_curve is not None:
         raise InputError(f"{where}:car.file", car.file,
                          "has a damper_curve; the project supplies the damper curve")
-    roads = validate(RoadsSection, data["roads"], f"{where}:roads")
+    roads = _section(RoadsSection, data["roads"], where, "roads")
     if roads.step is None and roads.random is None:
         raise InputError(f"{where}:roads", data["roads"], "give [roads.step] and/or [roads.random]")
-    targets = validate(TargetsSection, data["targets"], f"{where}:targets")
-    eddy = validate(EddySection, data.get("eddy", {}), f"{where}:eddy")
-    options = validate(OptionsSection, data.get("options", {}), f"{where}:options")
+    targets = _section(TargetsSection, data["targets"], where, "targets")
+    eddy = _section(EddySection, data.get("eddy", {}), where, "eddy")
+    options = _section(OptionsSection, data.get("options", {}), where, "options")
     steps = options.duration / options.dt
     if abs(steps - round(steps)) > 1e-9 * steps:
         raise InputError(f"{where}:options.duration", options.duration,
                          f"must be a whole number of steps dt = {options.dt} s")
     coils = None
     if "coils" in data:
-        coils = validate(CoilsSection, data["coils"], f"{where}:coils")
+        coils = _section(CoilsSection, data["coils"], where, "coils")
         if design.coils is None:
             raise InputError(f"{where}:coils", data["coils"],
                              "maps coil currents, but the design has no [coils] table")
@@ -282,7 +293,7 @@ def parse_project(data: dict[str, Any], path: str | os.PathLike[str]) -> Project
                     "convention": roads.random.convention, "seed": roads.random.seed})
     opt_raw = dict(data.get("optimise", {}))
     bounds = _bounds_si(opt_raw.pop("bounds", {}), where)
-    optimise = validate(OptimiseSection, opt_raw, f"{where}:optimise")
+    optimise = _section(OptimiseSection, opt_raw, where, "optimise")
     raw = {
         "design": design.model_dump(mode="json"),
         "sizing": None if sizing is None else _sizing_raw(sizing),

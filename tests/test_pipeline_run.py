@@ -1,0 +1,169 @@
+"""End to end: the bundled example project through ``dihw run`` (one shared run).
+
+The module fixture copies the example and the files it names into a temporary
+folder and runs it once; the tests read that run's report and cache, change
+the car, and check the numbers against closed forms and the study.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+import math
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+from dihw.cli import main
+from dihw.pipeline.run import run_project
+from dihw.vehicle import QuarterCar, stationary_rms
+
+FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml")
+
+
+@pytest.fixture(scope="module")
+def example(tmp_path_factory, repo_root):
+    src = tmp_path_factory.mktemp("project")
+    for name in FILES:
+        shutil.copy(repo_root / "designs" / name, src / name)
+    out = src / "out"
+    lines: list[str] = []
+    result = run_project(src / FILES[0], out, log=lines.append)
+    return {"dir": src, "out": out, "result": result, "log": lines}
+
+
+def test_example_runs_every_stage_and_logs_progress(example):
+    log = example["log"]
+    for i, stage in enumerate(("flywheel", "eddy", "vehicle"), start=1):
+        assert f"[{i}/4] {stage}: computing" in "\n".join(log)
+    assert log[-1] == f"report: {example['out'] / 'report.html'}"
+    assert (example["out"] / "report.md").is_file()
+    assert (example["out"] / "eddy" / "strut_curve.csv").is_file()
+
+
+def test_flywheel_numbers_are_the_closed_form(example):
+    fly = example["result"].results["flywheel"]
+    rho, t, d_o, d_i, d_p = 2700.0, 0.005, 0.146, 0.020, 0.020
+    b = math.pi * rho * t * (d_o**4 - d_i**4) / (8 * d_p**2)  # study §1, rack and pinion
+    assert fly["inertance"] == pytest.approx(b, rel=1e-12)
+    assert fly["inertance"] == pytest.approx(6.0199, abs=5e-5)
+    assert fly["mass"] == pytest.approx(0.2218, abs=5e-5)
+    assert fly["peak_speed"] == pytest.approx(100.0, rel=1e-12)  # r v = (2/d_p) × 1 m/s
+
+
+def test_eddy_damping_is_the_fit_through_the_transmission(example):
+    eddy = example["result"].results["eddy"]
+    s, tq = np.array(eddy["speeds_rad_s"]), np.array(eddy["torque_N_m"])
+    sel = s <= eddy["linear_max_speed"]
+    c_rot = np.dot(s[sel], tq[sel]) / np.dot(s[sel], s[sel])
+    assert eddy["c_rot"] == pytest.approx(c_rot, rel=1e-12)
+    assert eddy["c_trans"] == pytest.approx(100.0**2 * c_rot, rel=1e-12)
+    # the strut curve is F = r T at v = Ω / r
+    assert np.allclose(eddy["velocity_m_s"], s / 100.0)
+    assert np.allclose(eddy["force_N"], tq * 100.0)
+    # the base magnets give a few hundred N·s/m, far below the 1500 N·s/m target (study §3)
+    assert 100.0 < eddy["c_trans"] < 1000.0
+    assert not next(c for c in eddy["checks"] if c["name"] == "damping target")["passed"]
+
+
+def test_vehicle_reference_reproduces_the_study_and_lyapunov(example):
+    veh = example["result"].results["vehicle"]
+    rows = {(r["road"], r["variant"]): r for r in veh["rows"]}
+    # source-study §5: passive car, b = 0, 0.1 m step: 2.0046 m/s², 1164.2 N, 0.0156 m
+    ref = rows[("step", "reference")]
+    assert ref["rms_acceleration"] == pytest.approx(2.0046, rel=1e-3)
+    assert ref["rms_tyre_load"] == pytest.approx(1164.2, rel=2e-3)
+    assert ref["overshoot_pct"] == pytest.approx(53.7161, rel=1e-3)
+    fly, eddy = example["result"].results["flywheel"], example["result"].results["eddy"]
+    lin = QuarterCar(b=fly["inertance"], c=1500.0 + eddy["c_trans"])  # damper = "parallel"
+    exact = stationary_rms(lin, road_class="A", convention="iso", speed=20.0)
+    assert veh["exact"]["linear"]["rms_acceleration"] == pytest.approx(
+        float(exact["rms_acceleration"][0]), rel=1e-12)
+    assert veh["variants"]["linear"]["b"] == pytest.approx(fly["inertance"])
+    # the simulated random road agrees with the exact stationary RMS within the 5 s window's
+    # sampling error (one realisation: a few per cent)
+    sim = rows[("random", "linear")]["rms_acceleration"]
+    assert sim == pytest.approx(veh["exact"]["linear"]["rms_acceleration"], rel=0.08)
+    for road in ("step", "random"):
+        for v in ("linear", "nonlinear", "free_play", "switching"):
+            r = rows[(road, v)]
+            change = 100 * (r["rms_tyre_load"] / rows[(road, "reference")]["rms_tyre_load"] - 1)
+            assert r["change_rms_tyre_load_pct"] == pytest.approx(change, rel=1e-9)
+
+
+def test_report_has_every_section_with_real_numbers(example):
+    md = (example["out"] / "report.md").read_text()
+    for title in ("## Summary", "## 1. Flywheel inerter", "## 2. Eddy-current damper",
+                  "## 3. Vehicle", "## Checks", "## Assumptions", "## Reproducibility"):
+        assert title in md
+    res = example["result"].results
+    assert f"| inertance b = r²J [kg] | {res['flywheel']['inertance']:.6g} |" in md
+    assert f"{res['eddy']['c_trans']:.6g}" in md
+    for check in ("flywheel mass", "flywheel hoop stress", "speed range of the damper curve",
+                  "damping target", "linear range on the random road"):
+        assert re.search(rf"\| {check} \| (PASS|FAIL) \|", md), check
+    for key in example["result"].keys.values():
+        assert key in md
+    assert "| seeds.random_road | 1 |" in md
+    assert "| versions.numpy |" in md
+    assert "nan" not in md.split("## Reproducibility")[0].lower().replace("nanmean", "")
+
+
+def test_car_only_change_reruns_only_the_vehicle(example):
+    src = example["dir"]
+    car = src / "quarter_car_rear.toml"
+    car.write_text(car.read_text().replace('k = "22000 N/m"', 'k = "25000 N/m"'))
+    lines: list[str] = []
+    again = run_project(src / FILES[0], example["out"], log=lines.append)
+    text = "\n".join(lines)
+    assert "[1/4] flywheel: cache hit" in text
+    assert "[2/4] eddy: cache hit" in text
+    assert "[3/4] vehicle: computing" in text
+    assert again.keys["eddy"] == example["result"].keys["eddy"]
+    assert again.keys["vehicle"] != example["result"].keys["vehicle"]
+    assert again.hits == {"flywheel": True, "eddy": True, "vehicle": False}
+
+
+def test_cli_run_is_a_thin_layer(example, capsys):
+    # everything cached (the car file of the previous test is the one hashed now)
+    assert main(["run", str(example["dir"] / FILES[0]), "--out", str(example["out"])]) == 0
+    out = capsys.readouterr().out
+    assert out.count("cache hit") == 3 and "report: " in out
+
+
+def _decoded_images(html: str) -> list[np.ndarray]:
+    from PIL import Image
+
+    return [np.asarray(Image.open(io.BytesIO(base64.b64decode(m))).convert("L"), dtype=float)
+            for m in re.findall(r"data:image/png;base64,([A-Za-z0-9+/=]+)", html)]
+
+
+def test_html_report_is_self_contained_with_non_blank_plots(example):
+    html = (example["out"] / "report.html").read_text()
+    assert "http://" not in html and "https://" not in html
+    images = _decoded_images(html)
+    assert len(images) >= 4  # key figure, eddy curve, RMS changes, step response
+    assert all(img.std() > 5.0 for img in images)
+
+
+@pytest.mark.browser
+def test_html_report_renders_in_headless_chromium(example, tmp_path):
+    from test_pipeline_report import open_in_chromium
+
+    shot = tmp_path / "report.png"
+    seen = open_in_chromium(example["out"] / "report.html", shot)
+    assert seen["errors"] == []
+    assert len(seen["images"]) >= 4
+    assert all(ok and w > 100 and h > 100 for ok, w, h in seen["images"])
+    from PIL import Image
+
+    assert np.asarray(Image.open(shot).convert("L"), dtype=float).std() > 5.0
+
+
+def test_stage_results_are_json_in_the_cache(example):
+    for stage, key in example["result"].keys.items():
+        path = example["out"] / ".cache" / stage / key / "result.json"
+        assert json.loads(path.read_text())["checks"]
