@@ -1,0 +1,86 @@
+"""``dihw optimise``: NSGA-II over flywheel + magnets, cached per design, Pareto set."""
+
+from __future__ import annotations
+
+import math
+import shutil
+
+import pytest
+
+from dihw.cli import main
+from dihw.pipeline.optimise import candidate_design, design_variables, evaluate_candidate
+from dihw.pipeline.optimise_run import run_optimise
+from dihw.pipeline.project import load_project
+
+FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml")
+
+
+@pytest.fixture(scope="module")
+def optimised(tmp_path_factory, repo_root):
+    src = tmp_path_factory.mktemp("opt")
+    for name in FILES:
+        shutil.copy(repo_root / "designs" / name, src / name)
+    lines: list[str] = []
+    res = run_optimise(src / FILES[0], src / "out", pop_size=4, generations=2, seed=3,
+                       workers=1, run_chosen=False, log=lines.append)
+    return {"dir": src, "res": res, "log": lines}
+
+
+def test_candidates_obey_the_closed_forms(optimised):
+    for r in optimised["res"].candidates:
+        if not r["ok"]:
+            continue
+        ratio = 2.0 / r["pinion_diameter"]
+        j = math.pi * 2700.0 * r["t"] * (r["d_o"] ** 4 - 0.020**4) / 32.0
+        assert r["inertance"] == pytest.approx(ratio**2 * j, rel=1e-12)
+        assert r["c_trans"] == pytest.approx(ratio**2 * r["c_rot"], rel=1e-12)
+        assert r["target_miss"] == pytest.approx(
+            max(abs(r["inertance"] / 6.0 - 1), abs(r["c_trans"] / 1500.0 - 1)), rel=1e-12)
+        assert r["mass"] > r["flywheel_mass"] > 0
+
+
+def test_pareto_set_is_non_dominated_and_holds_the_choice(optimised):
+    res = optimised["res"]
+    front = res.pareto
+    assert front
+    ok = [r for r in res.candidates if r["ok"] and r["feasible"]]
+    for p in front:
+        assert not any(o["mass"] < p["mass"] and o["target_miss"] < p["target_miss"]
+                       for o in ok)
+    assert res.chosen in front
+    if not res.met:
+        assert res.chosen["target_miss"] == min(p["target_miss"] for p in front)
+    out = optimised["dir"] / "out"
+    for name in ("candidates.csv", "pareto.csv", "pareto.png", "optimise_report.html"):
+        assert (out / name).is_file()
+
+
+def test_chosen_project_round_trips(optimised):
+    res = optimised["res"]
+    p = load_project(res.project_file)
+    assert p.design.flywheel.d_o == pytest.approx(res.chosen["d_o"], rel=1e-15)
+    assert p.design.magnets.segments == res.chosen["segments"]
+    again = evaluate_candidate(p.design.model_dump(mode="json"),
+                               {"inertance": 6.0, "damping": 1500.0, "strut_speed": 1.0})
+    assert again["c_trans"] == pytest.approx(res.chosen["c_trans"], rel=1e-12)
+
+
+def test_rerun_takes_every_design_from_the_cache(optimised, capsys):
+    src = optimised["dir"]
+    code = main(["optimise", str(src / FILES[0]), "--out", str(src / "out"), "--pop-size", "4",
+                 "--generations", "2", "--seed", "3", "--workers", "1", "--no-run"])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "generation 1/2: 4 designs, 0 computed, 4 cached" in out
+    assert "generation 2/2: 4 designs, 0 computed, 4 cached" in out
+
+
+def test_bad_candidate_is_infeasible_not_an_error(repo_root):
+    base = load_project(repo_root / "designs" / FILES[0]).design.model_dump(mode="json")
+    variables = design_variables(base, {})
+    x = [math.radians(100.0) if v.name == "span" else v.high for v in variables]
+    # 4 segments of 100° overlap on the disc: the schema rejects the design
+    got = evaluate_candidate(candidate_design(base, variables, x),
+                             {"inertance": 6.0, "damping": 1500.0, "strut_speed": 1.0})
+    assert got["ok"] is False
+    assert "overlap" in got["reason"]
