@@ -12,7 +12,8 @@ from dihw.pipeline.optimise import candidate_design, design_variables, evaluate_
 from dihw.pipeline.optimise_run import run_optimise
 from dihw.pipeline.project import load_project
 
-FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml")
+FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml",
+         "full_car.toml")
 
 
 @pytest.fixture(scope="module")

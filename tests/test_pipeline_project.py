@@ -13,7 +13,7 @@ from dihw.pipeline.project import load_project
 from dihw.pipeline.run import run_project
 
 FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml",
-         "project_coil_rack_pinion.toml")
+         "full_car.toml", "project_coil_rack_pinion.toml")
 
 
 @pytest.fixture

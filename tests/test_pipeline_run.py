@@ -21,7 +21,8 @@ from dihw.cli import main
 from dihw.pipeline.run import run_project
 from dihw.vehicle import QuarterCar, stationary_rms
 
-FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml")
+FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml",
+         "full_car.toml")
 
 
 @pytest.fixture(scope="module")
@@ -92,6 +93,20 @@ def test_vehicle_reference_reproduces_the_study_and_lyapunov(example):
             r = rows[(road, v)]
             change = 100 * (r["rms_tyre_load"] / rows[(road, "reference")]["rms_tyre_load"] - 1)
             assert r["change_rms_tyre_load_pct"] == pytest.approx(change, rel=1e-9)
+
+
+def test_full_car_runs_the_device_at_every_corner(example):
+    rows = {(r["road"], r["variant"]): r for r in example["result"].results["vehicle"]["full_car"]}
+    assert set(rows) == {(a, b) for a in ("step", "random") for b in ("reference", "linear")}
+    for v in ("reference", "linear"):
+        step = rows[("step", v)]
+        # the same step under both tracks excites no roll (symmetric car): exact zero up to
+        # round-off, against a heave acceleration of order 1 m/s²
+        assert step["rms_roll_acceleration"] < 1e-9 * step["rms_heave_acceleration"]
+        assert rows[("random", v)]["rms_roll_acceleration"] > 0.01
+    # the inerter's extra damping lowers the deflection on both roads, as on the quarter car
+    assert rows[("step", "linear")]["change_rms_deflection_pct"] < 0
+    assert rows[("random", "linear")]["change_rms_deflection_pct"] < 0
 
 
 def test_report_has_every_section_with_real_numbers(example):

@@ -83,7 +83,9 @@ def _chosen_project(project: Project, design: dict[str, Any]) -> dict[str, Any]:
     data = load_toml(project.path)
     data["design"] = {k: v for k, v in design.items() if k != "name"}
     data["car"] = dict(data["car"])
-    data["car"]["file"] = str((project.path.parent / data["car"]["file"]).resolve())
+    for key in ("file", "full_car"):
+        if key in data["car"]:
+            data["car"][key] = str((project.path.parent / data["car"][key]).resolve())
     data.pop("optimise", None)
     data["name"] = f"{project.name} (optimised)"
     return data

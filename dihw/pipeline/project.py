@@ -60,6 +60,7 @@ class CarSection(FrozenModel):
 
     file: str
     damper: Literal["replace", "parallel"] = "replace"
+    full_car: str | None = None  # a [full_car] file: also run the 7-DOF ride model
 
 
 class StepRoadSection(FrozenModel):
@@ -166,6 +167,7 @@ class Project:
     raw: dict[str, Any]
     optimise: OptimiseSection | None = None
     bounds: dict[str, tuple[float, float]] | None = None
+    full_car_path: Path | None = None
 
     @property
     def has_coils(self) -> bool:
@@ -261,6 +263,14 @@ def parse_project(data: dict[str, Any], path: str | os.PathLike[str]) -> Project
     if vehicle.car.damper_curve is not None:
         raise InputError(f"{where}:car.file", car.file,
                          "has a damper_curve; the project supplies the damper curve")
+    full_car_path = None
+    full_car_raw = None
+    if car.full_car is not None:
+        from dihw.vehicle.full_car import load_full_car
+
+        full_car_path = _resolve(base, car.full_car)
+        load_full_car(full_car_path)
+        full_car_raw = load_toml(full_car_path)
     roads = _section(RoadsSection, data["roads"], where, "roads")
     if roads.step is None and roads.random is None:
         raise InputError(f"{where}:roads", data["roads"], "give [roads.step] and/or [roads.random]")
@@ -297,7 +307,7 @@ def parse_project(data: dict[str, Any], path: str | os.PathLike[str]) -> Project
     raw = {
         "design": design.model_dump(mode="json"),
         "sizing": None if sizing is None else _sizing_raw(sizing),
-        "car": {"damper": car.damper, "file": load_toml(car_path)},
+        "car": {"damper": car.damper, "file": load_toml(car_path), "full_car": full_car_raw},
         "roads": roads.model_dump(mode="json"),
         "targets": targets.model_dump(mode="json"),
         "eddy": eddy.model_dump(mode="json"),
@@ -305,7 +315,7 @@ def parse_project(data: dict[str, Any], path: str | os.PathLike[str]) -> Project
         "options": options.model_dump(mode="json"),
     }
     return Project(str(data.get("name", path.stem)), path, design, sizing, car, vehicle, roads,
-                   targets, eddy, coils, options, raw, optimise, bounds)
+                   targets, eddy, coils, options, raw, optimise, bounds, full_car_path)
 
 
 def _sizing_raw(spec: EnumerationSpec) -> dict[str, Any]:

@@ -141,6 +141,19 @@ def _vehicle(res: dict[str, Any], project: Project, out: Path, n: int) -> Sectio
                                   for k, v in res["exact"].items()),
                             "exact stationary RMS (Lyapunov) of the linear cars on the ISO "
                             "road: m/s², N, m"))
+    if res.get("full_car"):
+        fc = res["full_car"]
+        keys = ("rms_heave_acceleration", "rms_pitch_acceleration", "rms_roll_acceleration",
+                "rms_tyre_load", "rms_deflection")
+        tables.append(Table(
+            ("road", "variant", "RMS heave acc. [m/s²]", "RMS pitch acc. [rad/s²]",
+             "RMS roll acc. [rad/s²]", "RMS tyre load [N]", "RMS deflection [m]",
+             "Δ heave [%]", "Δ tyre [%]", "Δ defl. [%]"),
+            tuple((r["road"], r["variant"], *(r[k] for k in keys),
+                   r["change_rms_heave_acceleration_pct"], r["change_rms_tyre_load_pct"],
+                   r["change_rms_deflection_pct"]) for r in fc),
+            "full car (7-DOF ride), the device linearised at all four corners; tyre load and "
+            "deflection are means over the corners"))
     figs = [Figure(out / "vehicle" / res["figures"]["changes"],
                    "Changes in RMS body acceleration, tyre load and deflection against the "
                    "reference car (no inerter)")]

@@ -195,7 +195,12 @@ def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> d
     import pandas as pd
 
     pd.DataFrame(rows).to_csv(out_dir / "vehicle_metrics.csv", index=False)
-    return {"rows": rows, "exact": exact, "figures": figures,
+    full = None
+    if project.full_car_path is not None:
+        from dihw.pipeline.stage_fullcar import run_full_car
+
+        full = run_full_car(project, upstream)
+    return {"rows": rows, "exact": exact, "figures": figures, "full_car": full,
             "variants": {k: {"b": float(c.b[0]), "c": float(c.c[0]),
                              "table_damper": c.damper_curve is not None,
                              "controller": "passive" if ctl is None else ctl.name}
