@@ -48,11 +48,13 @@ def curve_result(design: EddyDesign, *, max_strut_velocity: float, points: int, 
 
     tr = build_transmission(design.transmission)
     speeds = np.linspace(0.0, float(tr.flywheel_speed(max_strut_velocity)), points)
-    curve = torque_speed_curve(design, speeds, mesh=mesh)
+    curve = torque_speed_curve(design, speeds, mesh=mesh, fit_max=linear_max_speed)
     out_dir.mkdir(parents=True, exist_ok=True)
     curve.save(out_dir)
     fit = linear_fit(curve.speeds, curve.torque, max_speed=linear_max_speed)
-    velocity, force = curve.strut_curve()
+    velocity, force = curve.strut_curve()  # odd: keep v >= 0 (the vehicle mirrors it)
+    keep = velocity >= 0
+    velocity, force = velocity[keep], force[keep]
     write_strut_csv(out_dir / "strut_curve.csv", curve.speeds, curve.torque, tr)
     r = float(tr.ratio)
     return {
@@ -67,6 +69,9 @@ def curve_result(design: EddyDesign, *, max_strut_velocity: float, points: int, 
         "linear_max_speed": linear_max_speed,
         "linear_velocity_range": [0.0, linear_max_speed / r],
         "peak_torque": float(curve.peak_torque), "peak_speed": float(curve.peak_speed),
+        "peak_found": bool(curve.peak_found), "c_rot_quasi3d": float(curve.c_rot_quasi3d),
+        "field_factor": float(curve.field_factor), "n_dofs": int(curve.n_dofs),
+        "mesh": mesh,
         "energy_balance_ok": bool(curve.energy_balance_ok),
         "assumptions": [str(a) for a in curve.assumptions],
     }
@@ -82,14 +87,16 @@ def _plot(res: dict[str, Any], path: Path) -> None:
     s = np.asarray(res["speeds_rad_s"])
     a1.plot(s, res["torque_N_m"], "o-", label="quasi-3-D corrected")
     a1.plot(s, res["torque_section_N_m"], "s--", alpha=0.6, label="2-D section (FEM)")
-    a1.plot(s, res["c_rot"] * s, "k:", label=f"fit c_rot = {res['c_rot']:.4g} N·m·s/rad")
+    sf = s[s <= 2.0 * res["linear_max_speed"]]
+    a1.plot(sf, res["c_rot"] * sf, "k:", label=f"fit c_rot = {res['c_rot']:.4g} N·m·s/rad")
     a1.axvline(res["linear_max_speed"], color="grey", lw=0.8)
     a1.set_xlabel("flywheel speed [rad/s]")
     a1.set_ylabel("braking torque [N·m]")
     a1.legend(fontsize=8)
     v = np.asarray(res["velocity_m_s"])
     a2.plot(v, res["force_N"], "o-", label="strut curve F = rT, v = Ω/r")
-    a2.plot(v, res["c_trans"] * v, "k:", label=f"c_trans = {res['c_trans']:.4g} N·s/m")
+    vf = v[v <= 2.0 * res["linear_velocity_range"][1]]
+    a2.plot(vf, res["c_trans"] * vf, "k:", label=f"c_trans = {res['c_trans']:.4g} N·s/m")
     a2.set_xlabel("strut velocity [m/s]")
     a2.set_ylabel("damper force [N]")
     a2.legend(fontsize=8)
