@@ -13,7 +13,8 @@ from dihw.pipeline.project import load_project
 from dihw.pipeline.run import run_project
 
 FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml",
-         "full_car.toml", "project_coil_rack_pinion.toml")
+         "full_car.toml", "project_coil_rack_pinion.toml", "rack_pinion_study.toml",
+         "ball_screw_study.toml")
 
 
 @pytest.fixture
@@ -93,3 +94,25 @@ def test_cli_prints_one_error_line_and_exits_2(folder, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: ") and "targets.inertance" in err[0]
     assert not (folder / "out").exists()
+
+
+def test_sizing_by_enumeration_picks_the_studys_flywheel(folder):
+    from dihw.pipeline.stage_flywheel import run_flywheel
+
+    path = _edit(folder, '# sizing = "rack_pinion_study.toml"', 'sizing = "rack_pinion_study.toml"')
+    project = load_project(path)
+    out = folder / "fly"
+    out.mkdir()
+    res = run_flywheel(project, {}, out)
+    # source-study §2: d_o 146, d_i 20, t 5, d_p 20 mm, Al -> b 6.0199 kg, 0.2218 kg
+    assert res["design"]["flywheel"] == {"d_o": 0.146, "d_i": 0.020, "t": 0.005,
+                                         "material": "Al"}
+    assert res["design"]["transmission"]["pinion_diameter"] == pytest.approx(0.020)
+    assert res["inertance"] == pytest.approx(6.0199, abs=5e-5)
+    assert res["sizing"]["n_designs"] == 565488 and (out / "scatter.png").is_file()
+
+
+def test_sizing_must_match_the_transmission(folder):
+    path = _edit(folder, '# sizing = "rack_pinion_study.toml"', 'sizing = "ball_screw_study.toml"')
+    with pytest.raises(InputError, match=r"design\.sizing = 'ball_screw'"):
+        load_project(path)
