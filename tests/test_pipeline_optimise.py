@@ -8,12 +8,30 @@ import shutil
 import pytest
 
 from dihw.cli import main
-from dihw.pipeline.optimise import candidate_design, design_variables, evaluate_candidate
+from dihw.pipeline.optimise import (
+    candidate_design,
+    design_variables,
+    evaluate_candidate,
+    thickness_for,
+)
 from dihw.pipeline.optimise_run import run_optimise
 from dihw.pipeline.project import load_project
 
 FILES = ("project_rack_pinion.toml", "eddy_rack_pinion_base.toml", "quarter_car_rear.toml",
          "full_car.toml")
+TARGETS = {"inertance": 6.0, "damping": 1500.0, "strut_speed": 1.0,
+           "inertance_tolerance_pct": 1.0, "damping_tolerance_pct": 10.0}
+
+
+def test_thickness_is_solved_for_the_inertance(repo_root):
+    base = load_project(repo_root / "designs" / FILES[0]).design.model_dump(mode="json")
+    # the study's flywheel, 146/20 mm Al on a 20 mm pinion: 5 mm gives 6.0199 kg, so 9 kg
+    # needs 5 × 9/6.0199 = 7.4752 mm; 6 kg would need 4.98 mm, below the 5 mm bound
+    j_per_t = math.pi * 2700.0 * (0.146**4 - 0.020**4) / 32.0
+    assert thickness_for(base, 9.0) == pytest.approx(9.0 / (100.0**2 * j_per_t), rel=1e-12)
+    assert thickness_for(base, 9.0) == pytest.approx(0.005 * 9.0 / 6.019939532740717, rel=1e-9)
+    assert thickness_for(base, 6.0) == 0.005
+    assert thickness_for(base, 600.0) == 0.020  # clipped to the bounds
 
 
 @pytest.fixture(scope="module")
@@ -35,9 +53,16 @@ def test_candidates_obey_the_closed_forms(optimised):
         j = math.pi * 2700.0 * r["t"] * (r["d_o"] ** 4 - 0.020**4) / 32.0
         assert r["inertance"] == pytest.approx(ratio**2 * j, rel=1e-12)
         assert r["c_trans"] == pytest.approx(ratio**2 * r["c_rot"], rel=1e-12)
+        # tolerances of the example: inertance ±1 %, damping ±10 %
         assert r["target_miss"] == pytest.approx(
-            max(abs(r["inertance"] / 6.0 - 1), abs(r["c_trans"] / 1500.0 - 1)), rel=1e-12)
+            max(abs(r["inertance"] / 6.0 - 1) / 0.01, abs(r["c_trans"] / 1500.0 - 1) / 0.10),
+            rel=1e-12)
         assert r["mass"] > r["flywheel_mass"] > 0
+        # the thickness is solved for the inertance: met exactly unless t hit its bounds
+        if 0.005 < r["t"] < 0.020:
+            assert r["inertance"] == pytest.approx(6.0, rel=1e-12)
+        else:
+            assert r["t"] in (0.005, 0.020)
 
 
 def test_pareto_set_is_non_dominated_and_holds_the_choice(optimised):
@@ -61,8 +86,7 @@ def test_chosen_project_round_trips(optimised):
     p = load_project(res.project_file)
     assert p.design.flywheel.d_o == pytest.approx(res.chosen["d_o"], rel=1e-15)
     assert p.design.magnets.segments == res.chosen["segments"]
-    again = evaluate_candidate(p.design.model_dump(mode="json"),
-                               {"inertance": 6.0, "damping": 1500.0, "strut_speed": 1.0})
+    again = evaluate_candidate(p.design.model_dump(mode="json"), TARGETS)
     assert again["c_trans"] == pytest.approx(res.chosen["c_trans"], rel=1e-12)
 
 
@@ -81,7 +105,6 @@ def test_bad_candidate_is_infeasible_not_an_error(repo_root):
     variables = design_variables(base, {})
     x = [math.radians(100.0) if v.name == "span" else v.high for v in variables]
     # 4 segments of 100° overlap on the disc: the schema rejects the design
-    got = evaluate_candidate(candidate_design(base, variables, x),
-                             {"inertance": 6.0, "damping": 1500.0, "strut_speed": 1.0})
+    got = evaluate_candidate(candidate_design(base, variables, x, 6.0), TARGETS)
     assert got["ok"] is False
     assert "overlap" in got["reason"]

@@ -1,8 +1,13 @@
 """Concurrent design: flywheel and magnet parameters chosen together (pymoo NSGA-II).
 
 Objectives, both minimised: the device mass (flywheel plus magnets) and the
-worst relative miss of the two targets, max(|b/b* − 1|, |c/c* − 1|), with
-b = r² J and c = r² c_rot. Constraint: the hoop-stress margin at the design
+worst miss of the two targets in units of their tolerances,
+max(|b/b* − 1|/tol_b, |c/c* − 1|/tol_c) (≤ 1: both met), with b = r² J and
+c = r² c_rot. The inertance is met by construction: b = r² π ρ t (d_o⁴ − d_i⁴)/32
+is linear in t, so the disc thickness is not searched but solved for
+(t = b* / (r² π ρ (d_o⁴ − d_i⁴)/32), clipped to its bounds, where b then misses).
+The search is over d_o, the pinion (or lead) and the magnets, i.e. over the
+damping at fixed inertance. Constraint: the hoop-stress margin at the design
 strut speed is at least the safety factor. A candidate the design schema
 rejects (footprint off the disc, overlapping segments) is infeasible.
 
@@ -33,6 +38,7 @@ __all__ = [
     "design_variables",
     "evaluate_candidate",
     "evaluate_many",
+    "thickness_for",
 ]
 
 #: Magnet densities, kg/m³ (typical sintered values; assumed, not in dihw/data/magnets.toml).
@@ -66,11 +72,11 @@ def design_variables(design: dict[str, Any], bounds: dict[str, tuple[float, floa
         raise InputError("design.magnets", None, "dihw optimise varies the magnets: the "
                          "design needs a [magnets] table")
     size = "lead" if design["transmission"]["kind"] == "ball_screw" else "pinion_diameter"
-    names = ["d_o", "t", size, "gap", "height", "segments"]
+    names = ["d_o", size, "gap", "height", "segments"]
     if design["magnets"]["footprint"]["shape"] == "arc":
         names += ["span", "radial_extent"]
     for key in bounds:
-        if key not in names:
+        if key not in [*names, "t"]:
             raise InputError(f"optimise.bounds.{key}", bounds[key],
                              f"is not a design variable; expected one of {names}")
     out = []
@@ -82,10 +88,26 @@ def design_variables(design: dict[str, Any], bounds: dict[str, tuple[float, floa
     return out
 
 
-def candidate_design(base: dict[str, Any], variables: Sequence[Variable], x: Sequence[float]
+def thickness_for(design: dict[str, Any], inertance: float,
+                  bounds: tuple[float, float] = DEFAULT_BOUNDS["t"]) -> float:
+    """Disc thickness, m, giving ``inertance`` (kg) with the design's d_o, d_i, ratio and
+    material (b is linear in t), clipped to ``bounds`` (m)."""
+    from dihw.eddy.design import TransmissionSpec, build_transmission
+    from dihw.materials import get_material
+
+    fw = design["flywheel"]
+    ratio = float(build_transmission(TransmissionSpec(**design["transmission"])).ratio)
+    rho = get_material(fw["material"]).density
+    per_t = ratio**2 * math.pi * rho * (fw["d_o"] ** 4 - fw["d_i"] ** 4) / 32.0
+    return float(min(max(inertance / per_t, bounds[0]), bounds[1]))
+
+
+def candidate_design(base: dict[str, Any], variables: Sequence[Variable], x: Sequence[float],
+                     inertance: float, t_bounds: tuple[float, float] = DEFAULT_BOUNDS["t"]
                      ) -> dict[str, Any]:
     """The design (JSON form) of point ``x``: the base with the variables replaced.
 
+    The thickness is solved for the target ``inertance`` (kg) within ``t_bounds`` (m).
     The arc footprint keeps its rim clearance: r_outer = d_o/2 − 2 mm,
     r_inner = r_outer − radial_extent (not inside the bore's 2 mm clearance).
     """
@@ -93,9 +115,9 @@ def candidate_design(base: dict[str, Any], variables: Sequence[Variable], x: Seq
          for var, xi in zip(variables, x, strict=True)}
     d = copy.deepcopy(base)
     d["flywheel"]["d_o"] = v["d_o"]
-    d["flywheel"]["t"] = v["t"]
     size = "lead" if "lead" in v else "pinion_diameter"
     d["transmission"][size] = v[size]
+    d["flywheel"]["t"] = thickness_for(d, inertance, t_bounds)
     m = d["magnets"]
     m["gap"], m["height"], m["segments"] = v["gap"], v["height"], int(v["segments"])
     m["gap_upper"] = None
@@ -111,7 +133,9 @@ def candidate_design(base: dict[str, Any], variables: Sequence[Variable], x: Seq
 def evaluate_candidate(design: dict[str, Any], targets: dict[str, Any]) -> dict[str, Any]:
     """Inertance, low-speed damping, masses and stress margin of one design (JSON form).
 
-    Returns ``ok`` False with ``reason`` when the design schema rejects it.
+    ``targets``: ``inertance`` (kg), ``damping`` (N·s/m), ``strut_speed`` (m/s) and the
+    tolerances ``inertance_tolerance_pct``, ``damping_tolerance_pct`` (%). Returns ``ok``
+    False with ``reason`` when the design schema rejects it.
     """
     from dihw.eddy.damping import design_damping
     from dihw.eddy.design import build_disc, build_transmission, parse_design
@@ -135,8 +159,12 @@ def evaluate_candidate(design: dict[str, Any], targets: dict[str, Any]) -> dict[
             "flywheel_mass": disc.mass, "magnet_mass": magnet_mass,
             "mass": disc.mass + magnet_mass,
             "stress_margin": disc.material.yield_strength / disc.peak_hoop_stress(omega),
-            "target_miss": max(abs(b / targets["inertance"] - 1.0),
-                               abs(dd.c_trans / targets["damping"] - 1.0))}
+            "inertance_miss_pct": 100.0 * (b / targets["inertance"] - 1.0),
+            "damping_miss_pct": 100.0 * (dd.c_trans / targets["damping"] - 1.0),
+            "target_miss": max(
+                abs(b / targets["inertance"] - 1.0) * 100.0 / targets["inertance_tolerance_pct"],
+                abs(dd.c_trans / targets["damping"] - 1.0) * 100.0
+                / targets["damping_tolerance_pct"])}
 
 
 def evaluate_many(designs: list[dict[str, Any]], targets: dict[str, Any], cache: StageCache,

@@ -20,6 +20,7 @@ import numpy as np
 from dihw.io.atomic import write_text
 from dihw.pipeline.cache import StageCache
 from dihw.pipeline.optimise import (
+    DEFAULT_BOUNDS,
     Variable,
     candidate_design,
     default_workers,
@@ -92,7 +93,7 @@ def _chosen_project(project: Project, design: dict[str, Any]) -> dict[str, Any]:
 
 
 def _plot(rows: list[dict[str, Any]], front: list[dict[str, Any]], chosen: dict[str, Any],
-          tol: float, path: Path) -> None:
+          path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -100,17 +101,17 @@ def _plot(rows: list[dict[str, Any]], front: list[dict[str, Any]], chosen: dict[
 
     ok = [r for r in rows if r["ok"]]
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.scatter([r["mass"] for r in ok], [100 * r["target_miss"] for r in ok], s=12,
+    ax.scatter([r["mass"] for r in ok], [r["target_miss"] for r in ok], s=12,
                c=["tab:blue" if r["feasible"] else "tab:grey" for r in ok], alpha=0.6,
                label="candidates (grey: stress fails)")
-    ax.plot([r["mass"] for r in front], [100 * r["target_miss"] for r in front], "o-",
+    ax.plot([r["mass"] for r in front], [r["target_miss"] for r in front], "o-",
             color="tab:orange", label="Pareto set")
-    ax.plot([chosen["mass"]], [100 * chosen["target_miss"]], "*", ms=16, color="tab:red",
+    ax.plot([chosen["mass"]], [chosen["target_miss"]], "*", ms=16, color="tab:red",
             label="chosen")
-    ax.axhline(100 * tol, color="k", ls=":", lw=0.8, label="tolerance")
+    ax.axhline(1.0, color="k", ls=":", lw=0.8, label="both targets met below")
     ax.set_yscale("log")
     ax.set_xlabel("device mass (flywheel + magnets) [kg]")
-    ax.set_ylabel("worst target miss max(|b/b*−1|, |c/c*−1|) [%]")
+    ax.set_ylabel("worst target miss / its tolerance [-]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -159,7 +160,10 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
     base = project.design.model_dump(mode="json")
     variables: list[Variable] = design_variables(base, project.bounds or {})
     tg = project.targets
-    targets = {"inertance": tg.inertance, "damping": tg.damping, "strut_speed": tg.strut_speed}
+    targets = {"inertance": tg.inertance, "damping": tg.damping, "strut_speed": tg.strut_speed,
+               "inertance_tolerance_pct": tg.inertance_tolerance_pct,
+               "damping_tolerance_pct": tg.damping_tolerance_pct}
+    t_bounds = (project.bounds or {}).get("t", DEFAULT_BOUNDS["t"])
     cache = StageCache(out / ".cache")
     rows: list[dict[str, Any]] = []
     gen = [0]
@@ -171,7 +175,7 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
                              xu=np.array([v.high for v in variables]))
 
         def _evaluate(self, x, out_, *args, **kwargs):
-            designs = [candidate_design(base, variables, xi) for xi in x]
+            designs = [candidate_design(base, variables, xi, tg.inertance, t_bounds) for xi in x]
             computed = [0]
             res = evaluate_many(designs, targets, cache, workers=workers, scheduler=scheduler,
                                 on_done=lambda n: computed.__setitem__(0, n))
@@ -181,7 +185,9 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
             for xi, d, r in zip(x, designs, res, strict=True):
                 row = {v.name: (round(float(a)) if v.integer else float(a))
                        for v, a in zip(variables, xi, strict=True)}
+                row["t"] = d["flywheel"]["t"]
                 row |= {k: r.get(k, math.nan) for k in ("inertance", "c_trans", "c_rot",
+                                                         "inertance_miss_pct", "damping_miss_pct",
                                                          "flywheel_mass", "magnet_mass", "mass",
                                                          "stress_margin", "target_miss")}
                 row["ok"] = r["ok"]
@@ -198,57 +204,64 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
     minimize(_Problem(), NSGA2(pop_size=pop_size), ("n_gen", generations), seed=seed,
              verbose=False)
     front = _pareto(rows)
-    tol = min(tg.inertance_tolerance_pct, tg.damping_tolerance_pct) / 100.0
-    meeting = [r for r in front if r["target_miss"] <= tol]
+    meeting = [r for r in front if r["target_miss"] <= 1.0]
     pool = meeting or front or [r for r in rows if r["ok"]]
     chosen = (min(pool, key=lambda r: r["mass"]) if meeting
               else min(pool, key=lambda r: r["target_miss"]))
     met = bool(meeting)
     import pandas as pd
 
-    cols = [v.name for v in variables] + ["inertance", "c_trans", "c_rot", "flywheel_mass",
+    cols = [v.name for v in variables] + ["t", "inertance", "c_trans", "c_rot",
+                                           "inertance_miss_pct", "damping_miss_pct",
+                                           "flywheel_mass",
                                            "magnet_mass", "mass", "stress_margin",
                                            "target_miss", "ok", "feasible", "reason"]
     pd.DataFrame([{c: r[c] for c in cols} for r in rows]).to_csv(out / "candidates.csv",
                                                                  index=False)
     pd.DataFrame([{c: r[c] for c in cols} for r in front]).to_csv(out / "pareto.csv",
                                                                   index=False)
-    _plot(rows, front, chosen, tol, out / "pareto.png")
+    _plot(rows, front, chosen, out / "pareto.png")
     proj_file = out / "chosen_project.toml"
     write_text(proj_file, f"# written by dihw optimise from {project.path}\n"
                + _toml(_chosen_project(project, chosen["design"])) + "\n")
     say(f"[optimise] chosen: mass {chosen['mass']:.4g} kg, b {chosen['inertance']:.4g} kg, "
         f"c {chosen['c_trans']:.4g} N·s/m (targets "
-        f"{'met' if met else 'NOT met'} within {100 * tol:g} %)")
+        f"{'met' if met else 'NOT met'} within ±{tg.inertance_tolerance_pct:g} % and "
+        f"±{tg.damping_tolerance_pct:g} %)")
     run = None
     if run_chosen:
         from dihw.pipeline.run import run_project
 
         say("[optimise] running the chosen design through the pipeline (FEM curve, car)")
         run = run_project(proj_file, out / "chosen", log=log)
-    report = _report(project, variables, rows, front, chosen, met, tol, out, run, seed)
+    report = _report(project, variables, rows, front, chosen, met, out, run, seed)
     say(f"optimisation report: {report}")
     return OptimiseResult(rows, front, chosen, met, proj_file, report, run)
 
 
 def _report(project: Project, variables: list[Variable], rows: list[dict[str, Any]],
-            front: list[dict[str, Any]], chosen: dict[str, Any], met: bool, tol: float,
+            front: list[dict[str, Any]], chosen: dict[str, Any], met: bool,
             out: Path, run: Any, seed: int) -> Path:
     names = [v.name for v in variables]
     unit = {"segments": "", "span": " [rad]"}
-    cols = (*[f"{n}{unit.get(n, ' [m]')}" for n in names], "b [kg]", "c_trans [N·s/m]",
-            "mass [kg]", "stress margin", "target miss [%]")
+    cols = (*[f"{n}{unit.get(n, ' [m]')}" for n in names], "t [m]", "b [kg]",
+            "c_trans [N·s/m]", "mass [kg]", "stress margin", "b miss [%]", "c miss [%]",
+            "miss / tolerance")
 
     def line(r):
-        return (*[r[n] for n in names], r["inertance"], r["c_trans"], r["mass"],
-                r["stress_margin"], 100 * r["target_miss"])
+        return (*[r[n] for n in names], r["t"], r["inertance"], r["c_trans"], r["mass"],
+                r["stress_margin"], r["inertance_miss_pct"], r["damping_miss_pct"],
+                r["target_miss"])
 
     tg = project.targets
     paras = [f"NSGA-II over {', '.join(names)}: {len(rows)} candidates evaluated with the "
              "quasi-3-D low-speed damping (cached per design); the FEM torque–speed curve was "
              "computed only for the chosen design.",
-             f"Targets: b = {tg.inertance:g} kg, c = {tg.damping:g} N·s/m within "
-             f"{100 * tol:g} %; stress margin ≥ {tg.safety_factor:g}. Chosen: the least mass "
+             "The thickness is solved for the inertance target (b is linear in t), so the "
+             "search is over the damping at fixed inertance.",
+             f"Targets: b = {tg.inertance:g} kg ± {tg.inertance_tolerance_pct:g} %, c = "
+             f"{tg.damping:g} N·s/m ± {tg.damping_tolerance_pct:g} %; stress margin ≥ "
+             f"{tg.safety_factor:g}. Chosen: the least mass "
              + ("meeting both." if met else "— NO candidate met both; the least miss is shown.")]
     if run is not None:
         fem_c = run.results["eddy"]["c_trans"]

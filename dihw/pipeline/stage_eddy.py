@@ -121,6 +121,12 @@ def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict
     res["strut_csv"] = "strut_curve.csv"
     tg = project.targets
     err = 100.0 * (res["c_trans"] - tg.damping) / tg.damping
+    s, tq = np.asarray(res["speeds_rad_s"]), np.asarray(res["torque_N_m"])
+    first = int(np.argmax(s > 0))
+    slope = tq[first] / s[first]
+    q3d = res["c_rot_quasi3d"]
+    consistent = abs(slope / q3d - 1.0) <= 0.05 if q3d > 0 else slope == 0.0
+    res["low_speed_slope"] = float(slope)
     res["damping_error_pct"] = err
     res["checks"] = [
         {"name": "damping target", "passed": abs(err) <= tg.damping_tolerance_pct,
@@ -130,6 +136,10 @@ def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict
         {"name": "linear fit quality", "passed": res["r2"] >= 0.95,
          "detail": f"R² = {res['r2']:.4f} over 0–{e.linear_max_speed:g} rad/s "
                    f"(0–{res['linear_velocity_range'][1]:.3g} m/s at the strut); required ≥ 0.95"},
+        {"name": "FEM curve against the quasi-3-D model", "passed": bool(consistent),
+         "detail": f"T/Ω at {s[first]:.3g} rad/s = {slope:.4g} N·m·s/rad vs the quasi-3-D "
+                   f"low-speed c_rot {q3d:.4g} N·m·s/rad (the corrected curve must start on "
+                   "it; within 5 %)"},
         {"name": "eddy energy balance", "passed": res["energy_balance_ok"],
          "detail": "FEM torque × speed equals the Joule loss (curve.energy_balance_ok)"},
     ]
