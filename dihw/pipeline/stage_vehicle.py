@@ -123,7 +123,7 @@ def _plot_changes(rows: list[dict[str, Any]], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    roads = sorted({r["road"] for r in rows})
+    roads = list(dict.fromkeys(r["road"] for r in rows))  # the project's order
     fig, axes = plt.subplots(1, len(roads), figsize=(5 * len(roads), 4), squeeze=False)
     labels = {"rms_acceleration": "body acc.", "rms_tyre_load": "tyre load",
               "rms_deflection": "deflection"}
