@@ -108,3 +108,21 @@ def test_bad_candidate_is_infeasible_not_an_error(repo_root):
     got = evaluate_candidate(candidate_design(base, variables, x, 6.0), TARGETS)
     assert got["ok"] is False
     assert "overlap" in got["reason"]
+
+
+def test_dask_scheduler_gives_the_same_numbers(repo_root, tmp_path):
+    from distributed import LocalCluster
+
+    from dihw.pipeline.cache import StageCache
+    from dihw.pipeline.optimise import evaluate_many
+
+    base = load_project(repo_root / "designs" / FILES[0]).design.model_dump(mode="json")
+    variables = design_variables(base, {})
+    designs = [candidate_design(base, variables, [v.low + f * (v.high - v.low) for v in variables],
+                                6.0) for f in (0.3, 0.6)]
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        got = evaluate_many(designs, TARGETS, StageCache(tmp_path / "c"),
+                            scheduler=cluster.scheduler_address)
+    for d, r in zip(designs, got, strict=True):
+        assert r == evaluate_candidate(d, TARGETS)

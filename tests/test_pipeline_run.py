@@ -142,6 +142,21 @@ def test_car_only_change_reruns_only_the_vehicle(example):
     assert again.hits == {"flywheel": True, "eddy": True, "vehicle": False}
 
 
+def test_target_change_reuses_every_stage_and_updates_the_verdict(example):
+    src = example["dir"]
+    path = src / FILES[0]
+    text = path.read_text()
+    c = example["result"].results["eddy"]["c_trans"]
+    path.write_text(text.replace('damping = "1500 N*s/m"', f'damping = "{c:.6f} N*s/m"'))
+    try:
+        again = run_project(path, example["out"], log=None)
+    finally:
+        path.write_text(text)
+    assert again.hits["eddy"] and again.hits["vehicle"]
+    verdict = {ch["name"]: ch["passed"] for ch in again.results["eddy"]["checks"]}
+    assert verdict["damping target"] is True
+
+
 def test_cli_run_is_a_thin_layer(example, capsys):
     # everything cached (the car file of the previous test is the one hashed now)
     assert main(["run", str(example["dir"] / FILES[0]), "--out", str(example["out"])]) == 0
@@ -181,4 +196,7 @@ def test_html_report_renders_in_headless_chromium(example, tmp_path):
 def test_stage_results_are_json_in_the_cache(example):
     for stage, key in example["result"].keys.items():
         path = example["out"] / ".cache" / stage / key / "result.json"
-        assert json.loads(path.read_text())["checks"]
+        cached = json.loads(path.read_text())
+        assert cached["elapsed_s"] >= 0
+        # verdicts are not cached: they are re-judged against the targets on every run
+        assert "checks" not in cached and example["result"].results[stage]["checks"]

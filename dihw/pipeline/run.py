@@ -23,9 +23,9 @@ from typing import Any
 from dihw.pipeline.cache import StageCache, input_hash
 from dihw.pipeline.project import Project, load_project
 from dihw.pipeline.stage_coils import coils_inputs, run_coils
-from dihw.pipeline.stage_eddy import eddy_inputs, run_eddy
-from dihw.pipeline.stage_flywheel import flywheel_inputs, run_flywheel
-from dihw.pipeline.stage_vehicle import run_vehicle, vehicle_inputs
+from dihw.pipeline.stage_eddy import eddy_checks, eddy_inputs, run_eddy
+from dihw.pipeline.stage_flywheel import flywheel_checks, flywheel_inputs, run_flywheel
+from dihw.pipeline.stage_vehicle import run_vehicle, vehicle_checks, vehicle_inputs
 
 __all__ = ["RunResult", "run_project"]
 
@@ -59,6 +59,11 @@ class RunResult:
     def checks(self) -> list[dict[str, Any]]:
         """Every stage's checks, in stage order."""
         return [c for r in self.results.values() for c in r.get("checks", [])]
+
+
+#: Each stage's checks, evaluated on every run: stage keys exclude the targets, so a changed
+#: target re-judges cached results instead of recomputing them.
+CHECKS = {"flywheel": flywheel_checks, "eddy": eddy_checks, "vehicle": vehicle_checks}
 
 
 def _stages(project: Project) -> list[tuple[str, Callable, Callable]]:
@@ -105,7 +110,6 @@ def run_project(project: Project | str | os.PathLike[str], out_dir: str | os.Pat
     results: dict[str, dict] = {}
     keys: dict[str, str] = {}
     hits: dict[str, bool] = {}
-    timings: dict[str, float] = {}
     for i, (name, inputs_of, compute) in enumerate(stages, start=1):
         key = input_hash(name, inputs_of(project, results, keys))
         keys[name] = key
@@ -125,7 +129,8 @@ def run_project(project: Project | str | os.PathLike[str], out_dir: str | os.Pat
             cache.put(name, key, res)
             results[name] = res
             say(f"[{i}/{total}] {name}: done in {res['elapsed_s']:.1f} s")
-        timings[name] = results[name].get("elapsed_s", 0.0)
+        if name in CHECKS:  # checks against targets the stage's key does not include
+            results[name]["checks"] = CHECKS[name](project, results[name])
         _publish(cache.path(name, key), out / name)
     say(f"[{total}/{total}] report: writing")
     from dihw.pipeline.report_build import build_report

@@ -17,7 +17,7 @@ from dihw.eddy.design import EddyDesign, build_transmission, parse_design
 from dihw.eddy.fit import linear_fit, write_strut_csv
 from dihw.pipeline.project import Project
 
-__all__ = ["curve_result", "eddy_inputs", "run_eddy"]
+__all__ = ["curve_result", "eddy_checks", "eddy_inputs", "run_eddy"]
 
 
 def eddy_inputs(project: Project, upstream: dict[str, dict]) -> dict[str, Any]:
@@ -119,7 +119,14 @@ def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict
     _plot(res, out_dir / "eddy_curve.png")
     res["figure"] = "eddy_curve.png"
     res["strut_csv"] = "strut_curve.csv"
+    return res
+
+
+def eddy_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
+    """Checks of a stage-2 result against the project's targets (evaluated on every run,
+    so a changed target never meets a stale cached verdict)."""
     tg = project.targets
+    e = project.eddy
     err = 100.0 * (res["c_trans"] - tg.damping) / tg.damping
     s, tq = np.asarray(res["speeds_rad_s"]), np.asarray(res["torque_N_m"])
     first = int(np.argmax(s > 0))
@@ -128,7 +135,7 @@ def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict
     consistent = abs(slope / q3d - 1.0) <= 0.05 if q3d > 0 else slope == 0.0
     res["low_speed_slope"] = float(slope)
     res["damping_error_pct"] = err
-    res["checks"] = [
+    return [
         {"name": "damping target", "passed": abs(err) <= tg.damping_tolerance_pct,
          "detail": f"c_trans = r²c_rot = {res['c_trans']:.4g} N·s/m vs target "
                    f"{tg.damping:.4g} N·s/m ({err:+.3g} %, tolerance "
@@ -143,4 +150,3 @@ def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict
         {"name": "eddy energy balance", "passed": res["energy_balance_ok"],
          "detail": "FEM torque × speed equals the Joule loss (curve.energy_balance_ok)"},
     ]
-    return res

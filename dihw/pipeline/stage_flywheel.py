@@ -15,14 +15,18 @@ from typing import Any
 from dihw.eddy.design import EddyDesign, build_disc, build_transmission, parse_design
 from dihw.pipeline.project import Project
 
-__all__ = ["flywheel_inputs", "run_flywheel", "size_design"]
+__all__ = ["flywheel_checks", "flywheel_inputs", "run_flywheel", "size_design"]
 
 
 def flywheel_inputs(project: Project) -> dict[str, Any]:
-    """JSON inputs of the stage: the design's flywheel and transmission, sizing, targets."""
+    """JSON inputs of the stage: the design's flywheel and transmission, sizing, and the
+    design strut speed and safety factor (the other targets only enter the checks,
+    evaluated on every run by :func:`flywheel_checks`)."""
     d = project.raw["design"]
+    tg = project.raw["targets"]
     return {"flywheel": d["flywheel"], "transmission": d["transmission"],
-            "sizing": project.raw["sizing"], "targets": project.raw["targets"]}
+            "sizing": project.raw["sizing"], "strut_speed": tg["strut_speed"],
+            "safety_factor": tg["safety_factor"]}
 
 
 def _check(name: str, passed: bool, detail: str) -> dict[str, Any]:
@@ -64,7 +68,6 @@ def run_flywheel(project: Project, upstream: dict[str, dict], out_dir: Path) -> 
     tr = build_transmission(design.transmission)
     tg = project.targets
     inertance = float(tr.inertance(disc.inertia))
-    error_pct = 100.0 * (inertance - tg.inertance) / tg.inertance
     peak_speed = float(tr.flywheel_speed(tg.strut_speed))
     stress = disc.peak_hoop_stress(peak_speed)
     margin = disc.material.yield_strength / stress
@@ -72,13 +75,23 @@ def run_flywheel(project: Project, upstream: dict[str, dict], out_dir: Path) -> 
         "design": design.model_dump(mode="json"),
         "material": disc.material.name, "density": disc.material.density,
         "yield_strength": disc.material.yield_strength,
-        "inertia": disc.inertia, "inertance": inertance, "error_pct": error_pct,
+        "inertia": disc.inertia, "inertance": inertance,
         "mass": disc.mass, "ratio": float(tr.ratio), "mechanism": tr.mechanism,
         "strut_speed": tg.strut_speed, "peak_speed": peak_speed,
         "rim_speed": disc.rim_speed(peak_speed), "hoop_stress": stress,
         "stress_margin": margin, "burst_speed": disc.burst_speed(1.0),
         "safe_speed": disc.burst_speed(tg.safety_factor), "sizing": sizing,
     }
+    return res
+
+
+def flywheel_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
+    """Checks of a stage-1 result against the project's targets (sets ``error_pct``)."""
+    tg = project.targets
+    inertance, margin, stress = res["inertance"], res["stress_margin"], res["hoop_stress"]
+    peak_speed, mass = res["peak_speed"], res["mass"]
+    error_pct = 100.0 * (inertance - tg.inertance) / tg.inertance
+    res["error_pct"] = error_pct
     checks = [
         _check("flywheel inertance", abs(error_pct) <= tg.inertance_tolerance_pct,
                f"b = r²J = {inertance:.4g} kg vs target {tg.inertance:.4g} kg "
@@ -88,12 +101,11 @@ def run_flywheel(project: Project, upstream: dict[str, dict], out_dir: Path) -> 
                f"yield/stress = {margin:.4g} (required ≥ {tg.safety_factor:g})"),
     ]
     if tg.max_mass is not None:
-        checks.append(_check("flywheel mass", disc.mass <= tg.max_mass,
-                             f"{disc.mass:.4g} kg vs limit {tg.max_mass:.4g} kg"))
+        checks.append(_check("flywheel mass", mass <= tg.max_mass,
+                             f"{mass:.4g} kg vs limit {tg.max_mass:.4g} kg"))
     if tg.max_flywheel_speed is not None:
         checks.append(_check(
             "flywheel speed at design strut speed", peak_speed <= tg.max_flywheel_speed,
             f"{peak_speed:.4g} rad/s ({peak_speed * 30 / math.pi:.4g} rpm) at "
             f"{tg.strut_speed:g} m/s vs limit {tg.max_flywheel_speed:.4g} rad/s"))
-    res["checks"] = checks
-    return res
+    return checks

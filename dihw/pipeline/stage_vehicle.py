@@ -35,16 +35,17 @@ from dihw.vehicle.parameters import QuarterCar
 from dihw.vehicle.quarter_car_sim import simulate_quarter_car
 from dihw.vehicle.roads import Road, StepRoad, iso8608_road
 
-__all__ = ["METRICS", "build_roads", "run_vehicle", "vehicle_inputs"]
+__all__ = ["METRICS", "build_roads", "run_vehicle", "vehicle_checks", "vehicle_inputs"]
 
 METRICS = ("rms_acceleration", "rms_tyre_load", "rms_deflection")
 
 
 def vehicle_inputs(project: Project, upstream: dict[str, dict], keys: dict[str, str]
                    ) -> dict[str, Any]:
-    """JSON inputs: car, roads, options, targets and the keys of the stages it uses."""
+    """JSON inputs: car, roads, options and the keys of the stages it uses (the targets
+    only enter the checks, evaluated on every run by :func:`vehicle_checks`)."""
     return {"car": project.raw["car"], "roads": project.raw["roads"],
-            "options": project.raw["options"], "targets": project.raw["targets"],
+            "options": project.raw["options"],
             "upstream": {k: keys[k] for k in ("flywheel", "eddy", "coils") if k in keys}}
 
 
@@ -206,19 +207,22 @@ def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> d
                              "controller": "passive" if ctl is None else ctl.name}
                          for k, (c, ctl) in variants.items()},
             "max_strut_speed": vmax, "p99_random_strut_speed": p99_random,
-            "checks": _checks(project, upstream, vmax, p99_random, v_lin)}
+            "curve_top_m_s": float(upstream["eddy"]["velocity_m_s"][-1]),
+            "linear_top_m_s": v_lin, "ratio": upstream["flywheel"]["ratio"]}
 
 
-def _checks(project: Project, up: dict[str, dict], vmax: dict[str, float],
-            p99: dict[str, float], v_lin: float) -> list[dict[str, Any]]:
-    curve_top = float(up["eddy"]["velocity_m_s"][-1])
+def vehicle_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
+    """Checks of a stage-4 result: the strut speeds reached against the curve's range, the
+    flywheel speed limit and the fit's linear range."""
+    vmax, p99, v_lin = res["max_strut_speed"], res["p99_random_strut_speed"], res["linear_top_m_s"]
+    curve_top = res["curve_top_m_s"]
     used = max(v for k, v in vmax.items() if k != "reference")
     out = [{"name": "speed range of the damper curve", "passed": used <= curve_top,
             "detail": f"largest strut speed in the simulations {used:.3g} m/s vs the curve's "
                       f"0–{curve_top:.3g} m/s (beyond it the table is extrapolated linearly)"}]
     lim = project.targets.max_flywheel_speed
     if lim is not None:
-        omega = used * up["flywheel"]["ratio"]
+        omega = used * res["ratio"]
         out.append({"name": "flywheel speed in the simulations", "passed": omega <= lim,
                     "detail": f"peak {omega:.4g} rad/s ({omega * 30 / math.pi:.4g} rpm) vs "
                               f"limit {lim:.4g} rad/s"})
