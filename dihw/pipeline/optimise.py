@@ -67,7 +67,16 @@ DEFAULT_BOUNDS = {
 
 def design_variables(design: dict[str, Any], bounds: dict[str, tuple[float, float]]
                      ) -> list[Variable]:
-    """The variables of a design (JSON form): flywheel, transmission size and magnets."""
+    """The variables of a design (JSON form): flywheel, transmission size and magnets.
+
+    Parameters
+    ----------
+    design : dict
+        A design in JSON form (SI numbers).
+    bounds : dict
+        Variable name -> (low, high) in SI (m, rad; segments a count) replacing the
+        defaults of :data:`DEFAULT_BOUNDS`.
+    """
     if design.get("magnets") is None:
         raise InputError("design.magnets", None, "dihw optimise varies the magnets: the "
                          "design needs a [magnets] table")

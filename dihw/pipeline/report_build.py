@@ -181,7 +181,21 @@ def _versions() -> dict[str, str]:
 
 def build_report(project: Project, results: dict[str, dict], keys: dict[str, str],
                  hits: dict[str, bool], out: Path) -> Report:
-    """The :class:`~dihw.pipeline.report.Report` of a finished run (figures under ``out``)."""
+    """The :class:`~dihw.pipeline.report.Report` of a finished run (figures under ``out``).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    results : dict
+        Each stage's JSON result by stage name.
+    keys : dict
+        Input hash of each stage.
+    hits : dict
+        True for each stage taken from the cache.
+    out : Path
+        The run's output folder (figures are read from its stage folders).
+    """
     fly, eddy, veh = results["flywheel"], results["eddy"], results["vehicle"]
     sections = [_flywheel(fly, out), _eddy(eddy, out)]
     if "coils" in results:

@@ -21,7 +21,15 @@ __all__ = ["coils_inputs", "run_coils"]
 
 
 def coils_inputs(project: Project, upstream: dict[str, dict]) -> dict[str, Any]:
-    """JSON inputs: the sized design, the ``[coils]`` and ``[eddy]`` settings."""
+    """JSON inputs: the sized design, the ``[coils]`` and ``[eddy]`` settings.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    """
     return {"design": upstream["flywheel"]["design"], "coils": project.raw["coils"],
             "eddy": project.raw["eddy"]}
 
@@ -49,7 +57,17 @@ def _plot(per: list[dict[str, Any]], path: Path) -> None:
 
 
 def run_coils(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:
-    """Compute the current → damping map into ``out_dir``; JSON result with ``c_min``/``c_max``."""
+    """Compute the current → damping map into ``out_dir``; JSON result with ``c_min``/``c_max``.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    out_dir : Path
+        The stage's cache entry folder, where its files are written.
+    """
     base = upstream["flywheel"]["design"]
     e = project.eddy
     per = []

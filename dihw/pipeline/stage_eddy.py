@@ -21,7 +21,15 @@ __all__ = ["curve_result", "eddy_checks", "eddy_inputs", "run_eddy"]
 
 
 def eddy_inputs(project: Project, upstream: dict[str, dict]) -> dict[str, Any]:
-    """JSON inputs: the design with the stage-1 flywheel, and the ``[eddy]`` settings."""
+    """JSON inputs: the design with the stage-1 flywheel, and the ``[eddy]`` settings.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    """
     return {"design": upstream["flywheel"]["design"], "eddy": project.raw["eddy"]}
 
 
@@ -108,7 +116,17 @@ def _plot(res: dict[str, Any], path: Path) -> None:
 
 
 def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:
-    """Compute stage 2 into ``out_dir``; returns the curve, fit and checks as JSON."""
+    """Compute stage 2 into ``out_dir``; returns the curve and its fit as JSON.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    out_dir : Path
+        The stage's cache entry folder, where its files are written.
+    """
     design = parse_design(upstream["flywheel"]["design"], where="flywheel stage design")
     e = project.eddy
     res = curve_result(design, max_strut_velocity=e.max_strut_velocity, points=e.points,
@@ -124,7 +142,15 @@ def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict
 
 def eddy_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
     """Checks of a stage-2 result against the project's targets (evaluated on every run,
-    so a changed target never meets a stale cached verdict)."""
+    so a changed target never meets a stale cached verdict).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    res : dict
+        The stage's JSON result.
+    """
     tg = project.targets
     e = project.eddy
     err = 100.0 * (res["c_trans"] - tg.damping) / tg.damping

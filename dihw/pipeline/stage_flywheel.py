@@ -21,7 +21,13 @@ __all__ = ["flywheel_checks", "flywheel_inputs", "run_flywheel", "size_design"]
 def flywheel_inputs(project: Project) -> dict[str, Any]:
     """JSON inputs of the stage: the design's flywheel and transmission, sizing, and the
     design strut speed and safety factor (the other targets only enter the checks,
-    evaluated on every run by :func:`flywheel_checks`)."""
+    evaluated on every run by :func:`flywheel_checks`).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    """
     d = project.raw["design"]
     tg = project.raw["targets"]
     return {"flywheel": d["flywheel"], "transmission": d["transmission"],
@@ -34,7 +40,15 @@ def _check(name: str, passed: bool, detail: str) -> dict[str, Any]:
 
 
 def size_design(project: Project, out_dir: Path) -> tuple[EddyDesign, dict[str, Any] | None]:
-    """The design with the enumeration's selected flywheel (unchanged without ``sizing``)."""
+    """The design with the enumeration's selected flywheel (unchanged without ``sizing``).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    out_dir : Path
+        The stage's cache entry folder, where its files are written.
+    """
     if project.sizing is None:
         return project.design, None
     from dihw.flywheel.enumeration_output import run_enumeration
@@ -61,7 +75,16 @@ def run_flywheel(project: Project, upstream: dict[str, dict], out_dir: Path) -> 
     Keys: ``design`` (the eddy design with the flywheel used, JSON), the numbers
     (``inertia`` kg·m², ``inertance`` kg, ``mass`` kg, ``ratio`` rad/m, ``peak_speed``
     rad/s, ``rim_speed`` m/s, ``hoop_stress`` Pa, ``stress_margin``, ``burst_speed``
-    rad/s), ``sizing`` (the enumeration's summary or None) and ``checks``.
+    rad/s) and ``sizing`` (the enumeration's summary or None).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    out_dir : Path
+        The stage's cache entry folder, where its files are written.
     """
     design, sizing = size_design(project, out_dir)
     disc = build_disc(design.flywheel)
@@ -86,7 +109,15 @@ def run_flywheel(project: Project, upstream: dict[str, dict], out_dir: Path) -> 
 
 
 def flywheel_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
-    """Checks of a stage-1 result against the project's targets (sets ``error_pct``)."""
+    """Checks of a stage-1 result against the project's targets (sets ``error_pct``).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    res : dict
+        The stage's JSON result.
+    """
     tg = project.targets
     inertance, margin, stress = res["inertance"], res["stress_margin"], res["hoop_stress"]
     peak_speed, mass = res["peak_speed"], res["mass"]

@@ -27,7 +27,15 @@ def _rms(x: np.ndarray) -> np.ndarray:
 
 def run_full_car(project: Project, upstream: dict[str, dict]) -> list[dict[str, Any]]:
     """Rows (road, variant, RMS heave/pitch/roll acceleration, mean RMS tyre load and
-    deflection over the corners, changes against the reference), SI units."""
+    deflection over the corners, changes against the reference), SI units.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    """
     car = load_full_car(project.full_car_path)
     b = upstream["flywheel"]["inertance"]
     extra = car.c if project.car.damper == "parallel" else np.zeros(4)

@@ -43,7 +43,17 @@ METRICS = ("rms_acceleration", "rms_tyre_load", "rms_deflection")
 def vehicle_inputs(project: Project, upstream: dict[str, dict], keys: dict[str, str]
                    ) -> dict[str, Any]:
     """JSON inputs: car, roads, options and the keys of the stages it uses (the targets
-    only enter the checks, evaluated on every run by :func:`vehicle_checks`)."""
+    only enter the checks, evaluated on every run by :func:`vehicle_checks`).
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    keys : dict
+        Input hash of each stage.
+    """
     return {"car": project.raw["car"], "roads": project.raw["roads"],
             "options": project.raw["options"],
             "upstream": {k: keys[k] for k in ("flywheel", "eddy", "coils") if k in keys}}
@@ -146,7 +156,17 @@ def _plot_changes(rows: list[dict[str, Any]], path: Path) -> None:
 
 
 def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:
-    """Simulate every variant on every road; JSON result with rows, exact RMS and checks."""
+    """Simulate every variant on every road; JSON result with rows, exact RMS and speeds.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : dict
+        Results of the earlier stages by stage name (JSON, SI units).
+    out_dir : Path
+        The stage's cache entry folder, where its files are written.
+    """
     variants = _variants(project, upstream)
     opt = project.options
     rows: list[dict[str, Any]] = []
@@ -213,7 +233,15 @@ def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> d
 
 def vehicle_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
     """Checks of a stage-4 result: the strut speeds reached against the curve's range, the
-    flywheel speed limit and the fit's linear range."""
+    flywheel speed limit and the fit's linear range.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    res : dict
+        The stage's JSON result.
+    """
     vmax, p99, v_lin = res["max_strut_speed"], res["p99_random_strut_speed"], res["linear_top_m_s"]
     curve_top = res["curve_top_m_s"]
     used = max(v for k, v in vmax.items() if k != "reference")
