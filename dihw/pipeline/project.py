@@ -104,8 +104,8 @@ class EddySection(FrozenModel):
     """``[eddy]``: the torque–speed curve's sampling and fit."""
 
     mesh: Literal["coarse", "normal", "fine"] = "normal"
-    max_strut_velocity: Quantity("velocity") = Field(1.5, gt=0)
-    points: int = Field(13, ge=4, le=200)
+    max_strut_velocity: Quantity("velocity") = Field(5.0, gt=0)  # a 0.1 m step reaches ~4 m/s
+    points: int = Field(31, ge=4, le=200)
     linear_max_speed: Quantity("angular_velocity") = Field(100.0, gt=0)
 
 
