@@ -126,3 +126,22 @@ def test_dask_scheduler_gives_the_same_numbers(repo_root, tmp_path):
                             scheduler=cluster.scheduler_address)
     for d, r in zip(designs, got, strict=True):
         assert r == evaluate_candidate(d, TARGETS)
+
+
+def test_fem_in_the_loop_matches_the_pipeline_fit(repo_root):
+    import numpy as np
+
+    from dihw.eddy.curve import torque_speed_curve
+
+    project = load_project(repo_root / "designs" / FILES[0])
+    base = project.design.model_dump(mode="json")
+    q3d = evaluate_candidate(base, TARGETS)
+    fem = evaluate_candidate(base, TARGETS | {"model": "fem", "fit_max": 100.0})
+    # below its peak the torque curve is concave: the 0–100 rad/s fit lies under the
+    # low-speed slope (the quasi-3-D c_rot the curve starts on), but not far under
+    assert 0.85 * q3d["c_trans"] < fem["c_trans"] < q3d["c_trans"]
+    assert fem["inertance"] == q3d["inertance"]
+    # the pipeline's stage 2 samples 0–500 rad/s at 31 speeds: the same 7 speeds in the fit
+    # range, on a mesh graded for the higher top speed
+    stage2 = torque_speed_curve(project.design, np.linspace(0.0, 500.0, 31), mesh="normal")
+    assert fem["c_rot"] == pytest.approx(stage2.c_rot, rel=0.02)

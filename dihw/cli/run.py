@@ -30,12 +30,16 @@ def run_command(project: str, out_dir: str) -> None:
 @click.option("--workers", type=click.IntRange(1), default=None,
               help="Local worker processes (default: CPU count, at most 4).")
 @click.option("--scheduler", default=None, help="Dask distributed scheduler address.")
+@click.option("--model", type=click.Choice(["quasi3d", "fem"]), default="quasi3d",
+              show_default=True,
+              help="Damping in the loop: quasi-3-D low-speed c (cheap) or the FEM curve's fit.")
 @click.option("--no-run", is_flag=True, help="Do not run the chosen design through dihw run.")
 def optimise_command(project: str, out_dir: str, pop_size: int | None, generations: int | None,
                      seed: int | None, workers: int | None, scheduler: str | None,
-                     no_run: bool) -> None:
+                     model: str, no_run: bool) -> None:
     """Choose flywheel and magnets of PROJECT.toml together (both targets, least mass)."""
     from dihw.pipeline.optimise_run import run_optimise
 
     run_optimise(project, out_dir, pop_size=pop_size, generations=generations, seed=seed,
-                 workers=workers, scheduler=scheduler, run_chosen=not no_run, log=click.echo)
+                 workers=workers, scheduler=scheduler, run_chosen=not no_run, model=model,
+                 log=click.echo)

@@ -11,10 +11,13 @@ damping at fixed inertance. Constraint: the hoop-stress margin at the design
 strut speed is at least the safety factor. A candidate the design schema
 rejects (footprint off the disc, overlapping segments) is infeasible.
 
-Kept cheap by design: inside the loop c_rot is the quasi-3-D low-speed model
+Kept cheap by default: inside the loop c_rot is the quasi-3-D low-speed model
 (:func:`dihw.eddy.damping.design_damping`, about a second per design, each
 cached by its input hash); the FEM torque–speed curve is computed only for
 the chosen design, by running it through :func:`dihw.pipeline.run.run_project`.
+The low-speed slope overestimates the study's 0–100 rad/s fit where the curve
+bends inside that range; ``model = "fem"`` puts the FEM curve (7 speeds over
+the fit range) in the loop instead, several times slower.
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ __all__ = [
 MAGNET_DENSITY = {"NdFeB": 7500.0, "N35": 7500.0, "N42": 7500.0, "N52": 7500.0,
                   "SmCo": 8400.0, "SmCo5": 8400.0, "ferrite": 4900.0}
 RIM_CLEARANCE = 0.002  # m between the magnet footprint and the rim, as in the base design
+FEM_SPEEDS = 7  # speeds 0..fit_max of the FEM curve when model = "fem" (the fit's own range)
 
 
 @dataclass(frozen=True)
@@ -142,9 +146,12 @@ def candidate_design(base: dict[str, Any], variables: Sequence[Variable], x: Seq
 def evaluate_candidate(design: dict[str, Any], targets: dict[str, Any]) -> dict[str, Any]:
     """Inertance, low-speed damping, masses and stress margin of one design (JSON form).
 
-    ``targets``: ``inertance`` (kg), ``damping`` (N·s/m), ``strut_speed`` (m/s) and the
-    tolerances ``inertance_tolerance_pct``, ``damping_tolerance_pct`` (%). Returns ``ok``
-    False with ``reason`` when the design schema rejects it.
+    ``targets``: ``inertance`` (kg), ``damping`` (N·s/m), ``strut_speed`` (m/s), the
+    tolerances ``inertance_tolerance_pct``, ``damping_tolerance_pct`` (%) and optionally
+    ``model``: "quasi3d" (default: the low-speed disc-plane c_rot, about a second) or "fem"
+    (the FEM torque–speed curve at 7 speeds over 0–``fit_max`` rad/s, fitted like the
+    pipeline's stage 2: several seconds). Returns ``ok`` False with ``reason`` when the
+    design schema rejects it.
     """
     from dihw.eddy.damping import design_damping
     from dihw.eddy.design import build_disc, build_transmission, parse_design
@@ -156,7 +163,16 @@ def evaluate_candidate(design: dict[str, Any], targets: dict[str, Any]) -> dict[
         return {"ok": False, "reason": str(exc)}
     disc = build_disc(d.flywheel)
     tr = build_transmission(d.transmission)
-    dd = design_damping(d)
+    if targets.get("model", "quasi3d") == "fem":
+        from dihw.eddy.curve import torque_speed_curve
+
+        fit_max = float(targets.get("fit_max", 100.0))
+        curve = torque_speed_curve(d, np.linspace(0.0, fit_max, FEM_SPEEDS), mesh="normal",
+                                   fit_max=fit_max)
+        c_rot = float(curve.c_rot)
+    else:
+        c_rot = float(design_damping(d).c_rot)
+    c_trans = float(tr.damping(c_rot))
     layout = build_layout(d, fields=False)
     m = d.magnets
     faces = 1 if m.configuration == "one_sided" else 2
@@ -164,15 +180,15 @@ def evaluate_candidate(design: dict[str, Any], targets: dict[str, Any]) -> dict[
     magnet_mass = MAGNET_DENSITY.get(m.material, 7500.0) * area * m.height * faces
     omega = float(tr.flywheel_speed(targets["strut_speed"]))
     b = float(tr.inertance(disc.inertia))
-    return {"ok": True, "inertance": b, "c_rot": dd.c_rot, "c_trans": dd.c_trans,
+    return {"ok": True, "inertance": b, "c_rot": c_rot, "c_trans": c_trans,
             "flywheel_mass": disc.mass, "magnet_mass": magnet_mass,
             "mass": disc.mass + magnet_mass,
             "stress_margin": disc.material.yield_strength / disc.peak_hoop_stress(omega),
             "inertance_miss_pct": 100.0 * (b / targets["inertance"] - 1.0),
-            "damping_miss_pct": 100.0 * (dd.c_trans / targets["damping"] - 1.0),
+            "damping_miss_pct": 100.0 * (c_trans / targets["damping"] - 1.0),
             "target_miss": max(
                 abs(b / targets["inertance"] - 1.0) * 100.0 / targets["inertance_tolerance_pct"],
-                abs(dd.c_trans / targets["damping"] - 1.0) * 100.0
+                abs(c_trans / targets["damping"] - 1.0) * 100.0
                 / targets["damping_tolerance_pct"])}
 
 

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from dihw.errors import InputError
 from dihw.io.atomic import write_text
 from dihw.pipeline.cache import StageCache
 from dihw.pipeline.optimise import (
@@ -123,6 +124,7 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
                  pop_size: int | None = None, generations: int | None = None,
                  seed: int | None = None, workers: int | None = None,
                  scheduler: str | None = None, run_chosen: bool = True,
+                 model: str = "quasi3d",
                  log: Callable[[str], None] | None = print) -> OptimiseResult:
     """Optimise a project's flywheel and magnets together, then run the chosen design.
 
@@ -140,6 +142,8 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
         Dask distributed scheduler address for the evaluations.
     run_chosen : bool
         Run the chosen design through :func:`~dihw.pipeline.run.run_project`.
+    model : {"quasi3d", "fem"}
+        Damping model inside the loop (see :func:`~dihw.pipeline.optimise.evaluate_candidate`).
     log : callable, optional
         Receives progress lines.
     """
@@ -162,7 +166,10 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
     tg = project.targets
     targets = {"inertance": tg.inertance, "damping": tg.damping, "strut_speed": tg.strut_speed,
                "inertance_tolerance_pct": tg.inertance_tolerance_pct,
-               "damping_tolerance_pct": tg.damping_tolerance_pct}
+               "damping_tolerance_pct": tg.damping_tolerance_pct, "model": model,
+               "fit_max": project.eddy.linear_max_speed}
+    if model not in ("quasi3d", "fem"):
+        raise InputError("model", model, "expected 'quasi3d' or 'fem'")
     t_bounds = (project.bounds or {}).get("t", DEFAULT_BOUNDS["t"])
     cache = StageCache(out / ".cache")
     rows: list[dict[str, Any]] = []
@@ -234,14 +241,14 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
 
         say("[optimise] running the chosen design through the pipeline (FEM curve, car)")
         run = run_project(proj_file, out / "chosen", log=log)
-    report = _report(project, variables, rows, front, chosen, met, out, run, seed)
+    report = _report(project, variables, rows, front, chosen, met, out, run, seed, model)
     say(f"optimisation report: {report}")
     return OptimiseResult(rows, front, chosen, met, proj_file, report, run)
 
 
 def _report(project: Project, variables: list[Variable], rows: list[dict[str, Any]],
             front: list[dict[str, Any]], chosen: dict[str, Any], met: bool,
-            out: Path, run: Any, seed: int) -> Path:
+            out: Path, run: Any, seed: int, model: str) -> Path:
     names = [v.name for v in variables]
     unit = {"segments": "", "span": " [rad]"}
     cols = (*[f"{n}{unit.get(n, ' [m]')}" for n in names], "t [m]", "b [kg]",
@@ -254,9 +261,10 @@ def _report(project: Project, variables: list[Variable], rows: list[dict[str, An
                 r["target_miss"])
 
     tg = project.targets
-    paras = [f"NSGA-II over {', '.join(names)}: {len(rows)} candidates evaluated with the "
-             "quasi-3-D low-speed damping (cached per design); the FEM torque–speed curve was "
-             "computed only for the chosen design.",
+    loop = ("the quasi-3-D low-speed damping (cached per design); the FEM torque–speed curve "
+            "was computed only for the chosen design." if model == "quasi3d" else
+            "the FEM torque–speed curve fitted over the study's range (cached per design).")
+    paras = [f"NSGA-II over {', '.join(names)}: {len(rows)} candidates evaluated with {loop}",
              "The thickness is solved for the inertance target (b is linear in t), so the "
              "search is over the damping at fixed inertance.",
              f"Targets: b = {tg.inertance:g} kg ± {tg.inertance_tolerance_pct:g} %, c = "
@@ -273,6 +281,6 @@ def _report(project: Project, variables: list[Variable], rows: list[dict[str, An
                    Table(cols, tuple(line(r) for r in front), "Pareto set (feasible)")),
                   (Figure(out / "pareto.png", "Mass against the worst target miss"),))
     rep = Report(f"dihw optimise: {project.name}", (sec,),
-                 {"seed": seed, "candidates": len(rows)})
+                 {"seed": seed, "candidates": len(rows), "loop_model": model})
     rep.write_markdown(out / "optimise_report.md")
     return rep.write_html(out / "optimise_report.html")
