@@ -18,6 +18,7 @@ import numpy as np
 
 from dihw.errors import InputError
 from dihw.fem import Rect, RegionMesh
+from dihw.fem.strip import tensor_strip_mesh
 
 __all__ = ["GradedSpacing", "graded_grid", "strip_mesh"]
 
@@ -93,24 +94,5 @@ def strip_mesh(length: float, y_min: float, y_max: float, rects: Sequence[Rect],
     xs = graded_grid([0.0, length, *x_lines] + [c for r in rects for c in (r.x0, r.x1)],
                      x_spacing, period=length)
     ys = graded_grid([y_min, y_max] + [c for r in rects for c in (r.y0, r.y1)], y_spacing)
-    nx, ny = xs.size, ys.size
-    X, Y = np.meshgrid(xs, ys, indexing="ij")
-    pts = np.vstack([X.ravel(), Y.ravel()])
-    idx = np.arange(nx * ny).reshape(nx, ny)
-    a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
-    c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
-    # alternating diagonals: mirror-symmetric mesh, no spurious standstill drag
-    ii, jj = np.meshgrid(np.arange(nx - 1), np.arange(ny - 1), indexing="ij")
-    even = ((ii + jj) % 2 == 0).ravel()
-    t1 = np.where(even, np.vstack([a, b, c]), np.vstack([a, b, d]))
-    t2 = np.where(even, np.vstack([a, c, d]), np.vstack([b, c, d]))
-    tri = np.hstack([t1, t2])
-    cen = pts[:, tri].mean(axis=1)
-    region = np.zeros(tri.shape[1], dtype=np.int64)
-    for r in rects:
-        inside = (cen[0] > r.x0) & (cen[0] < r.x1) & (cen[1] > r.y0) & (cen[1] < r.y1)
-        region[inside] = names.index(r.name)
-    return RegionMesh(points=pts, triangles=tri, region_index=region, region_names=tuple(names),
-                      boundaries={"bottom": np.vstack([idx[:-1, 0], idx[1:, 0]]),
-                                  "top": np.vstack([idx[:-1, -1], idx[1:, -1]])},
-                      periodic_x=float(length))
+    return tensor_strip_mesh(xs, ys, [((r.x0, r.x1, r.y0, r.y1), r.name) for r in rects],
+                             names, length)

@@ -20,7 +20,12 @@ import numpy as np
 from dihw.errors import InputError
 from dihw.fem.mesh import RegionMesh
 
-__all__ = ["PeriodicStrip", "Rect", "magnet_row"]
+__all__ = [
+    "PeriodicStrip",
+    "Rect",
+    "magnet_row",
+    "tensor_strip_mesh",
+]
 
 
 @dataclass(frozen=True)
@@ -161,31 +166,56 @@ class PeriodicStrip:
                                                                 for c in a[:2]]), 15))
         xs = _grid(xbr, np.full(xbr.size - 1, float(hx)))
         ys = _grid(ybr, ysz)
-        nx, ny = xs.size, ys.size
-        X, Y = np.meshgrid(xs, ys, indexing="ij")
-        pts = np.vstack([X.ravel(), Y.ravel()])
-        idx = np.arange(nx * ny).reshape(nx, ny)
-        a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
-        c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
-        # alternate the diagonals (union-jack pattern): the mesh is then mirror
-        # symmetric about every grid line, so a symmetric field gives no spurious
-        # Maxwell-stress drag at standstill
-        ii, jj = np.meshgrid(np.arange(nx - 1), np.arange(ny - 1), indexing="ij")
-        even = ((ii + jj) % 2 == 0).ravel()
-        t1 = np.where(even, np.vstack([a, b, c]), np.vstack([a, b, d]))
-        t2 = np.where(even, np.vstack([a, c, d]), np.vstack([b, c, d]))
-        tri = np.hstack([t1, t2])
-        cen = pts[:, tri].mean(axis=1)
-        region = np.zeros(tri.shape[1], dtype=np.int64)
-        for box, r in pieces:
-            inside = ((cen[0] > box[0]) & (cen[0] < box[1]) & (cen[1] > box[2])
-                      & (cen[1] < box[3]))
-            region[inside] = names.index(r.name)
-        bottom = np.vstack([idx[:-1, 0], idx[1:, 0]])
-        top = np.vstack([idx[:-1, -1], idx[1:, -1]])
-        return RegionMesh(points=pts, triangles=tri, region_index=region, region_names=names,
-                          boundaries={"bottom": bottom, "top": top},
-                          periodic_x=float(self.length))
+        return tensor_strip_mesh(xs, ys, [(box, r.name) for box, r in pieces], names,
+                                 float(self.length))
+
+
+def tensor_strip_mesh(xs: np.ndarray, ys: np.ndarray,
+                      boxes: list[tuple[tuple[float, float, float, float], str]],
+                      names: list[str] | tuple[str, ...], length: float) -> RegionMesh:
+    """Triangulate the tensor grid ``xs`` × ``ys`` (m) of a periodic strip into regions.
+
+    Parameters
+    ----------
+    xs, ys : ndarray
+        Increasing grid lines along and across the strip, m.
+    boxes : list of ((x0, x1, y0, y1), name)
+        Region rectangles, m; elements whose centroid lies inside take the name.
+    names : sequence of str
+        Region names, the first being the background of untagged elements.
+    length : float
+        Strip period along x, m.
+
+    Returns
+    -------
+    RegionMesh
+        With A_z boundaries "bottom" and "top" and period ``length``.
+    """
+    nx, ny = xs.size, ys.size
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    pts = np.vstack([X.ravel(), Y.ravel()])
+    idx = np.arange(nx * ny).reshape(nx, ny)
+    a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+    c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    # alternate the diagonals (union-jack pattern): the mesh is then mirror
+    # symmetric about every grid line, so a symmetric field gives no spurious
+    # Maxwell-stress drag at standstill
+    ii, jj = np.meshgrid(np.arange(nx - 1), np.arange(ny - 1), indexing="ij")
+    even = ((ii + jj) % 2 == 0).ravel()
+    t1 = np.where(even, np.vstack([a, b, c]), np.vstack([a, b, d]))
+    t2 = np.where(even, np.vstack([a, c, d]), np.vstack([b, c, d]))
+    tri = np.hstack([t1, t2])
+    cen = pts[:, tri].mean(axis=1)
+    region = np.zeros(tri.shape[1], dtype=np.int64)
+    names = list(names)
+    for box, name in boxes:
+        inside = ((cen[0] > box[0]) & (cen[0] < box[1]) & (cen[1] > box[2])
+                  & (cen[1] < box[3]))
+        region[inside] = names.index(name)
+    return RegionMesh(points=pts, triangles=tri, region_index=region, region_names=tuple(names),
+                      boundaries={"bottom": np.vstack([idx[:-1, 0], idx[1:, 0]]),
+                                  "top": np.vstack([idx[:-1, -1], idx[1:, -1]])},
+                      periodic_x=float(length))
 
 
 def magnet_row(prefix: str, count: int, pitch: float, width: float, y0: float, height: float,
