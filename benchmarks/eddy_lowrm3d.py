@@ -19,8 +19,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from dihw.eddy import design_damping, load_design  # noqa: E402
-from dihw.eddy.lowrm3d import design_lowrm3d  # noqa: E402
+from dihw.eddy import design_damping, load_design
+from dihw.eddy.lowrm3d import design_lowrm3d
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ("eddy_rack_pinion_base.toml", "eddy_ball_screw_base.toml")

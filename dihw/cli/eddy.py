@@ -159,3 +159,30 @@ def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_dampi
     click.echo(f"strongest damper parameter: {target.strongest}")
     click.echo(f"wrote {out_dir}/torque_speed.csv, torque_speed.png, strut_force_velocity.csv, "
                "summary.json")
+
+
+@group.command("lowrm3d")
+@click.argument("design", type=click.Path(dir_okay=False))
+@click.option("--mesh", type=click.Choice(["coarse", "normal", "fine"]), default="normal",
+              show_default=True, help="3-D mesh level.")
+@click.option("--field", type=click.Choice(["3d", "mean"]), default="3d", show_default=True,
+              help="Full 3-D magnet field, or only its thickness-averaged B_z.")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+def lowrm3d(design: str, mesh: str, field: str, as_json: bool) -> None:
+    """Full 3-D low-speed damping of DESIGN.toml against the disc-plane model."""
+    from dihw.eddy import load_design
+    from dihw.eddy.lowrm3d import design_lowrm3d
+
+    result = design_lowrm3d(load_design(design), mesh=mesh, field=field)
+    if as_json:
+        click.echo(json.dumps(_clean(result.to_dict()), indent=2))
+        return
+    r = result.result
+    rows = [("c_rot3d (3-D low Rm)", result.c_rot3d, "N·m·s/rad"),
+            ("c_rot (disc-plane model)", result.c_rot_disc_plane, "N·m·s/rad"),
+            ("ratio 3-D / disc-plane", result.ratio, "-"),
+            ("c_trans3d = r² c_rot3d", result.c_trans3d, "N·s/m"),
+            ("energy residual |TΩ − P|/P", r.energy_residual, "-")]
+    for name, value, unit in rows:
+        click.echo(f"{name:32s} {value:12.6g} {unit}")
+    click.echo(f"mesh {mesh}: {r.n_tets} tetrahedra, {r.n_dofs} DOFs (P2), {r.seconds:.1f} s")

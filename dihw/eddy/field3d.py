@@ -13,8 +13,9 @@ in-plane normal n', u = ρ' − ρ_p, h = z − z_f, R = √(|u|² + h²)):
   divergence h/R³ everywhere), so B_z = (s/4π) ∮ sgn(h) (u·n')/(R(R + |h|)) dl'.
 
 The outline (arcs and straight edges of sectors, circles, rings) is integrated
-by Gauss–Legendre panels no longer than ``panel_ratio`` × the smallest
-face-to-disc distance, where the integrands vary fastest; points in the disc
+by six-point Gauss–Legendre panels no longer than ``panel_ratio`` × the
+face-to-disc distance, on which the integrands vary fastest (ratio 1: 1e-9 T
+from the converged value, 0.5: 3e-13 T, 2: 8e-7 T on the base design); points in the disc
 are never on a face (h ≠ 0), so the integrands are smooth. On the axis of a
 circular face this reproduces (s/2)(sgn h − h/√(h² + a²)) exactly, and its
 thickness mean equals :func:`dihw.eddy.field.thickness_mean_bz`
@@ -110,7 +111,7 @@ def _outline(fp: Footprint, panel: float) -> list[tuple]:
 
 
 def face_outlines(faces: list[ChargedFace], thickness: float,
-                  panel_ratio: float = 0.5) -> FaceOutlines:
+                  panel_ratio: float = 1.0) -> FaceOutlines:
     """Outline quadrature of ``faces`` for a disc of ``thickness`` (m) centred on z = 0.
 
     Each face's panels are at most ``panel_ratio`` × its distance to the nearer disc face.
@@ -170,7 +171,7 @@ _KERNEL = None
 
 
 def faces_field(faces: list[ChargedFace], x: np.ndarray, y: np.ndarray, z: np.ndarray,
-                thickness: float, panel_ratio: float = 0.5) -> np.ndarray:
+                thickness: float, panel_ratio: float = 1.0) -> np.ndarray:
     """Flux density (B_x, B_y, B_z), T, of ``faces`` at points ``x, y, z`` (m), shape (3, N).
 
     ``thickness`` (m) of the disc centred on z = 0 sets the panel size with

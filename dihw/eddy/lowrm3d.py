@@ -130,7 +130,7 @@ def _check_disc(r_inner, r_outer, thickness, conductivity):
 
 def lowrm3d_damping(r_inner: float, r_outer: float, thickness: float, conductivity: float,
                     footprints: tuple[Footprint, ...], field, h_footprint: float,
-                    h_far: float, layers: int, order: int = 1,
+                    h_far: float, layers: int, order: int = 2,
                     grading: float = 0.3) -> LowRm3DResult:
     """3-D low-speed damping of an annular disc under a magnet field.
 
@@ -198,7 +198,8 @@ class DesignLowRm3D:
     c_rot_disc_plane : float
         Disc-plane c_rot (:func:`dihw.eddy.design_damping`, smooth field), N·m·s/rad.
     ratio : float
-        c_rot3d / c_rot_disc_plane (NaN when the disc-plane value is 0, e.g. like poles).
+        c_rot3d / c_rot_disc_plane (NaN when the disc-plane value is 0, e.g. like poles,
+        whose round-off-sized disc-plane value is reported as 0).
     field : str
         "3d" (full field) or "mean" (thickness-averaged B_z only, the disc-plane field).
     mesh : str
@@ -272,6 +273,8 @@ def design_lowrm3d(design, mesh: Literal["coarse", "normal", "fine"] = "normal",
     res = lowrm3d_damping(0.5 * disc.d_i, 0.5 * disc.d_o, t, disc.material.conductivity, fps,
                           b_of, h_fp, h_far, layers, order=order)
     c2 = design_damping(design).c_rot if disc_plane else math.nan
+    if c2 <= 1e-12 * abs(res.c_rot):  # like poles: the thickness mean cancels to round-off
+        c2 = 0.0
     ratio = res.c_rot / c2 if c2 > 0 else math.nan
     r = build_transmission(design.transmission).ratio
     return DesignLowRm3D(res.c_rot, c2, ratio, field, mesh, res, r**2 * res.c_rot)
