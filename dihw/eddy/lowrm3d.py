@@ -27,8 +27,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -36,6 +37,9 @@ from dihw.eddy.disc_mesh3d import mesh_disc_volume
 from dihw.eddy.field3d import faces_field
 from dihw.eddy.footprint import Footprint
 from dihw.errors import InputError, SolverError
+
+if TYPE_CHECKING:
+    from dihw.eddy.design import EddyDesign
 
 __all__ = [
     "MESH_LEVELS",
@@ -129,7 +133,8 @@ def _check_disc(r_inner, r_outer, thickness, conductivity):
 
 
 def lowrm3d_damping(r_inner: float, r_outer: float, thickness: float, conductivity: float,
-                    footprints: tuple[Footprint, ...], field, h_footprint: float,
+                    footprints: tuple[Footprint, ...],
+                    field: Callable[..., np.ndarray] | tuple[float, ...], h_footprint: float,
                     h_far: float, layers: int, order: int = 2,
                     grading: float = 0.3) -> LowRm3DResult:
     """3-D low-speed damping of an annular disc under a magnet field.
@@ -226,7 +231,7 @@ class DesignLowRm3D:
                 for k, v in out.items()}
 
 
-def design_lowrm3d(design, mesh: Literal["coarse", "normal", "fine"] = "normal",
+def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"] = "normal",
                    field: Literal["3d", "mean"] = "3d", order: int = 2,
                    disc_plane: bool = True) -> DesignLowRm3D:
     """3-D low-speed c_rot of ``design`` (an :class:`~dihw.eddy.EddyDesign`) and the ratio.
