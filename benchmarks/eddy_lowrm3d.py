@@ -54,13 +54,18 @@ def main(quick: bool = False) -> None:
                 p = math.log(abs((values[0] - values[1]) / (values[1] - values[2]))) / math.log(1.5)
                 ext = values[2] + (values[2] - values[1]) / (1.5**p - 1)
                 extra = f", observed order {p:.2f}, extrapolated {ext:.6g}"
+            if c2 <= 1e-12 * values[-1]:  # like poles: the thickness mean cancels
+                c2 = 0.0
+            if config == "opposite":
+                opposite = values[-1]
             mean = design_lowrm3d(d, mesh=levels[-1], field="mean", disc_plane=False).c_rot3d
+            axial = design_lowrm3d(d, mesh=levels[-1], field="axial", disc_plane=False).c_rot3d
             ratio = values[-1] / c2 if c2 > 0 else math.nan
             print(f"{name} {config}: disc-plane {c2:.6g}, 3-D {values[-1]:.6g} (ratio "
-                  f"{ratio:.4f}){extra}; 3-D with thickness-mean B_z {mean:.6g} (ratio "
-                  f"{mean / c2 if c2 > 0 else math.nan:.4f}); time 3-D/disc-plane "
-                  f"{times[-1] / t_plane:.1f}x ({times[-1]:.1f} s vs {t_plane:.1f} s)",
-                  flush=True)
+                  f"{ratio:.4f}, {values[-1] / opposite:.4f} of opposite 3-D){extra}; 3-D with "
+                  f"B_z(x, y, z) only {axial:.6g}, with thickness-mean B_z only {mean:.6g}; "
+                  f"time 3-D/disc-plane {times[-1] / t_plane:.1f}x ({times[-1]:.1f} s vs "
+                  f"{t_plane:.1f} s)", flush=True)
 
 
 if __name__ == "__main__":

@@ -5,7 +5,12 @@ base: 3-D 0.036366 vs disc-plane 0.036323 N·m·s/rad (ratio 1.0012); with only 
 thickness-mean B_z the 3-D model gives 0.036320 (ratio 0.9999). The disc-plane model's
 current paths are therefore right to 0.01 %, and the through-thickness variation of the
 field plus its radial components add only ~0.1 %: the thin disc (t = 5 mm under a
-59 × 43 mm footprint, 2 mm gaps) is thin. The tests assert these bands on cheaper meshes.
+59 × 43 mm footprint, 2 mm gaps) is thin. Split (field="axial": B_z(x, y, z) without the
+radial/tangential components): the through-thickness variation of B_z adds +0.20 %, the
+in-plane components take back −0.07 %. One-sided magnets: the field falls across the
+thickness, 3-D/disc-plane 1.035 (B_z(z) alone +6.9 %, in-plane components −3.1 %). Like
+poles: the disc-plane model gives 0, 3-D 0.0338 of the opposite-pole value. Ball-screw
+base: 1.0014, one-sided 1.0395, like 0.0380. The tests assert these bands on cheaper meshes.
 """
 
 from __future__ import annotations
@@ -167,6 +172,8 @@ def test_ring_field_drives_no_current(rp):
 def test_bad_mesh_level_and_cli(rp, repo_root, capsys):
     with pytest.raises(InputError, match="mesh"):
         design_lowrm3d(rp, mesh="huge")
+    with pytest.raises(InputError, match="field"):
+        design_lowrm3d(rp, field="radial")
     path = str(repo_root / "designs" / "eddy_rack_pinion_base.toml")
     assert main(["eddy", "lowrm3d", path, "--mesh", "coarse", "--json"]) == 0
     import json

@@ -165,8 +165,9 @@ def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_dampi
 @click.argument("design", type=click.Path(dir_okay=False))
 @click.option("--mesh", type=click.Choice(["coarse", "normal", "fine"]), default="normal",
               show_default=True, help="3-D mesh level.")
-@click.option("--field", type=click.Choice(["3d", "mean"]), default="3d", show_default=True,
-              help="Full 3-D magnet field, or only its thickness-averaged B_z.")
+@click.option("--field", type=click.Choice(["3d", "axial", "mean"]), default="3d",
+              show_default=True, help="Full 3-D magnet field, its axial part B_z(x, y, z) "
+              "only, or only its thickness-averaged B_z.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 def lowrm3d(design: str, mesh: str, field: str, as_json: bool) -> None:
     """Full 3-D low-speed damping of DESIGN.toml against the disc-plane model."""

@@ -206,7 +206,8 @@ class DesignLowRm3D:
         c_rot3d / c_rot_disc_plane (NaN when the disc-plane value is 0, e.g. like poles,
         whose round-off-sized disc-plane value is reported as 0).
     field : str
-        "3d" (full field) or "mean" (thickness-averaged B_z only, the disc-plane field).
+        "3d" (full field), "axial" (B_z(x, y, z) only) or "mean" (thickness-averaged B_z
+        only, the disc-plane field).
     mesh : str
         Mesh level.
     result : LowRm3DResult
@@ -232,7 +233,7 @@ class DesignLowRm3D:
 
 
 def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"] = "normal",
-                   field: Literal["3d", "mean"] = "3d", order: int = 2,
+                   field: Literal["3d", "axial", "mean"] = "3d", order: int = 2,
                    disc_plane: bool = True) -> DesignLowRm3D:
     """3-D low-speed c_rot of ``design`` (an :class:`~dihw.eddy.EddyDesign`) and the ratio.
 
@@ -242,8 +243,9 @@ def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"]
         A validated design; its pole faces are :func:`dihw.eddy.layout.build_layout`'s.
     mesh : {"coarse", "normal", "fine"}
         Mesh level (:data:`MESH_LEVELS`).
-    field : {"3d", "mean"}
-        Full 3-D field, or only its thickness-averaged B_z (isolates the current paths).
+    field : {"3d", "axial", "mean"}
+        Full 3-D field; only its axial part B_z(x, y, z) (drops the radial/tangential
+        components); or only the thickness-averaged B_z (isolates the current paths).
     order : {1, 2}
         Element order of φ.
     disc_plane : bool
@@ -256,8 +258,8 @@ def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"]
 
     if mesh not in MESH_LEVELS:
         raise InputError("mesh", mesh, f"must be one of {sorted(MESH_LEVELS)}")
-    if field not in ("3d", "mean"):
-        raise InputError("field", field, "must be '3d' or 'mean'")
+    if field not in ("3d", "axial", "mean"):
+        raise InputError("field", field, "must be '3d', 'axial' or 'mean'")
     layout = build_layout(design)
     disc = layout.disc
     faces = list(layout.faces)
@@ -270,6 +272,11 @@ def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"]
     if field == "3d":
         def b_of(x, y, z):
             return faces_field(faces, x, y, z, t)
+    elif field == "axial":
+        def b_of(x, y, z):
+            b = faces_field(faces, x, y, z, t)
+            b[:2] = 0.0
+            return b
     else:
         mean = grid_field(faces, t, 0.5 * disc.d_o)
 
