@@ -12,6 +12,7 @@ from pathlib import Path
 import click
 
 from dihw.errors import InputError
+from dihw.io.atomic import write_figure
 from dihw.vehicle.controllers import CONTROLLERS
 from dihw.vehicle.full_car import CORNERS, load_full_car, simulate_full_car
 from dihw.vehicle.full_car_control import corner_controller
@@ -102,9 +103,7 @@ def _write(out: str, stem: str, frame, columns: list[str], ylabel: str) -> list[
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    with atomic_path(png_path) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
+    write_figure(fig, png_path, dpi=120)
     return [str(csv_path), str(png_path)]
 
 

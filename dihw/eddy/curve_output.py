@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dihw.io.atomic import atomic_path, write_json, write_text
+from dihw.io.atomic import write_figure, write_json, write_text
 
 __all__ = ["clean_json", "parse_speeds", "plot_curve", "save_curve", "summary_dict"]
 
@@ -87,9 +87,7 @@ def plot_curve(curve, path: str | os.PathLike[str]) -> Path:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, dpi=120)
     return Path(path)
 
 

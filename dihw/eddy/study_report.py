@@ -11,7 +11,7 @@ import os
 import re
 from pathlib import Path
 
-from dihw.io.atomic import atomic_path, write_text
+from dihw.io.atomic import write_figure, write_text
 
 __all__ = ["group_of", "plot_study_curves", "study_table", "write_study_report"]
 
@@ -85,9 +85,7 @@ def plot_study_curves(results, out_dir: str | os.PathLike[str]) -> list[Path]:
         fig.tight_layout()
         slug = re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_")
         path = Path(out_dir) / f"curves_{slug}.png"
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format="png", dpi=110)
-        plt.close(fig)
+        write_figure(fig, path, dpi=110)
         paths.append(path)
     return paths
 

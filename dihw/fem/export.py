@@ -8,7 +8,7 @@ import numpy as np
 
 from dihw.errors import InputError
 from dihw.fem.postprocess import field_at_quadrature
-from dihw.io.atomic import atomic_path
+from dihw.io.atomic import atomic_path, write_figure
 
 __all__ = ["export_field", "plot_field", "save_sweep"]
 
@@ -125,9 +125,7 @@ def plot_field(problem, solution, path, n_lines: int = 30) -> Path:
     unit = "rad/s" if solution.rotating else "m/s"
     ax.set_title(f"speed {solution.speed:g} {unit}, omega {solution.omega:g} rad/s")
     path = Path(path)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
+    write_figure(fig, path, dpi=120)
     return path
 
 
@@ -185,7 +183,5 @@ def save_sweep(sweep, path, title: str = "") -> tuple[Path, Path]:
         ax.legend()
     ax.grid(True)
     ax.set_title(title)
-    with atomic_path(png) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
+    write_figure(fig, png, dpi=120)
     return path, png

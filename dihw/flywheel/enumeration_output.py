@@ -18,7 +18,7 @@ from dihw.flywheel.enumeration import (
     _frame,
     enumerate_designs,
 )
-from dihw.io.atomic import atomic_path, write_json
+from dihw.io.atomic import atomic_path, write_figure, write_json
 
 __all__ = ["CSV_ROW_LIMIT", "plot_enumeration", "run_enumeration"]
 
@@ -141,7 +141,5 @@ def plot_enumeration(result: EnumerationResult, path: str | os.PathLike[str]) ->
     ax.legend(fontsize=7, loc="best")
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
+    write_figure(fig, path)
     return Path(path)

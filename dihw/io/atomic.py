@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-__all__ = ["atomic_path", "write_json", "write_text"]
+__all__ = ["atomic_path", "write_figure", "write_json", "write_text"]
 
 
 @contextlib.contextmanager
@@ -51,6 +51,28 @@ def write_text(target: str | os.PathLike[str], text: str) -> Path:
 def write_json(target: str | os.PathLike[str], data: Any) -> Path:
     """Write ``data`` as indented JSON to ``target`` atomically and return the path."""
     return write_text(target, json.dumps(data, indent=2, sort_keys=False, default=_jsonable) + "\n")
+
+
+def write_figure(fig: Any, target: str | os.PathLike[str], dpi: float | str = "figure") -> Path:
+    """Save a matplotlib figure as PNG to ``target`` atomically, close it, return the path.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure; it is closed even when saving fails.
+    target : path
+        The PNG file.
+    dpi : float or "figure"
+        Resolution, dots per inch (default: the figure's own).
+    """
+    import matplotlib.pyplot as plt
+
+    try:
+        with atomic_path(target) as tmp:
+            fig.savefig(tmp, format="png", dpi=dpi)
+    finally:
+        plt.close(fig)
+    return Path(target)
 
 
 def _jsonable(obj: Any) -> Any:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from dihw.errors import InputError
-from dihw.io.atomic import write_text
+from dihw.io.atomic import write_figure, write_text
 from dihw.pipeline.cache import StageCache
 from dihw.pipeline.optimise import (
     DEFAULT_BOUNDS,
@@ -116,8 +116,7 @@ def _plot(rows: list[dict[str, Any]], front: list[dict[str, Any]], chosen: dict[
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    write_figure(fig, path, dpi=100)
 
 
 def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.PathLike[str], *,

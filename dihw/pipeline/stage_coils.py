@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from dihw.eddy.design import parse_design
+from dihw.io.atomic import write_figure
 from dihw.pipeline.project import Project
 from dihw.pipeline.stage_eddy import curve_result
 
@@ -52,8 +53,7 @@ def _plot(per: list[dict[str, Any]], path: Path) -> None:
     for ax in (a1, a2):
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    write_figure(fig, path, dpi=100)
 
 
 def run_coils(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:

@@ -15,6 +15,7 @@ import numpy as np
 
 from dihw.eddy.design import EddyDesign, build_transmission, parse_design
 from dihw.eddy.fit import linear_fit, write_strut_csv
+from dihw.io.atomic import write_figure
 from dihw.pipeline.project import Project
 
 __all__ = ["curve_result", "eddy_checks", "eddy_inputs", "run_eddy"]
@@ -111,8 +112,7 @@ def _plot(res: dict[str, Any], path: Path) -> None:
     for ax in (a1, a2):
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    write_figure(fig, path, dpi=100)
 
 
 def run_eddy(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:

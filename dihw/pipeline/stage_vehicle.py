@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from dihw.io.atomic import write_figure
 from dihw.pipeline.project import Project
 from dihw.vehicle.controllers import FreePlayInerter, Hybrid, SwitchableInerter
 from dihw.vehicle.damper_curve import ForceVelocityTable
@@ -124,8 +125,7 @@ def _plot_step(histories: dict[str, Any], path: Path) -> None:
     for ax in axes:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    write_figure(fig, path, dpi=90)
 
 
 def _plot_changes(rows: list[dict[str, Any]], path: Path) -> None:
@@ -151,8 +151,7 @@ def _plot_changes(rows: list[dict[str, Any]], path: Path) -> None:
         ax.grid(True, axis="y", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    write_figure(fig, path, dpi=100)
 
 
 def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:

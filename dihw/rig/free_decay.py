@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dihw.errors import InputError
+from dihw.io.atomic import write_figure
 from dihw.rig.decay_models import (
     MODELS,
     amplitudes,
@@ -496,5 +497,4 @@ def plot_decay(result: DecayResult, time: np.ndarray, value: np.ndarray, path) -
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, dpi=120)

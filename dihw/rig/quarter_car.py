@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dihw.errors import InputError
+from dihw.io.atomic import write_figure
 from dihw.io.schema import FrozenModel, Quantity, validate
 from dihw.io.toml_file import load_toml
 from dihw.rig.readers import check_timestamps, require_points
@@ -290,8 +291,7 @@ def plot_step_comparison(result: dict, path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, dpi=120)
 
 
 def scale_quarter_car(qc: QuarterCar, factor: float) -> QuarterCar:

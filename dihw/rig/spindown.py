@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dihw.errors import InputError
+from dihw.io.atomic import write_figure
 from dihw.rig.readers import check_timestamps, require_points
 
 __all__ = [
@@ -428,5 +429,4 @@ def plot_spindown(result: SpindownResult, path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, dpi=120)

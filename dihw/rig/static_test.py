@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dihw.errors import InputError, SolverError
+from dihw.io.atomic import write_figure
 from dihw.rig.readers import Record, require_points
 
 __all__ = [
@@ -333,8 +334,7 @@ def plot_stiffness(fits: Sequence[StiffnessFit], path, title: str = "static load
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, dpi=120)
 
 
 def _short_name(name: str) -> str:

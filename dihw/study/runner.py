@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from dihw.errors import InputError
-from dihw.io.atomic import atomic_path, write_text
+from dihw.io.atomic import write_figure, write_text
 from dihw.study.cases import Case, expand_cases
 from dihw.study.evaluators import resolve, resolve_evaluator
 from dihw.study.spec import Study
@@ -200,8 +200,6 @@ def plot_summary(path: str | os.PathLike[str], results: tuple[CaseResult, ...],
     ax.invert_yaxis()
     ax.set_xlabel(f"{rate} ({unit})")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110)
-    plt.close(fig)
+    write_figure(fig, path, dpi=110)
 
 

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from dihw.errors import InputError
+from dihw.io.atomic import write_figure
 from dihw.vehicle.design_file import VehicleDesign
 from dihw.vehicle.evaluate import METRICS, build_batch, evaluate_design
 
@@ -139,9 +140,7 @@ class ParetoResult:
         ax.grid(True, alpha=0.3)
         ax.legend()
         fig.tight_layout()
-        with atomic_path(png) as tmp:
-            fig.savefig(tmp, dpi=120, format="png")
-        plt.close(fig)
+        write_figure(fig, png, dpi=120)
         return {"csv": csv, "png": png}
 
 

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from dihw.errors import InputError
+from dihw.io.atomic import write_figure
 from dihw.vehicle.adaptive import simulate_adaptive
 from dihw.vehicle.design_file import VehicleDesign, build_road
 from dihw.vehicle.evaluate import build_batch, sweep_grid
@@ -63,9 +64,7 @@ class SimulationResult:
         for ax in axes:
             ax.grid(True, alpha=0.3)
         fig.tight_layout()
-        with atomic_path(png) as tmp:
-            fig.savefig(tmp, dpi=110, format="png")
-        plt.close(fig)
+        write_figure(fig, png, dpi=110)
         return {"csv": csv, "png": png}
 
 
