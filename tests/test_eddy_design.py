@@ -42,8 +42,10 @@ def test_base_designs_load_with_si_values(repo_root):
         m = d.magnets
         assert (m.gap, m.height, m.segments, m.configuration, m.material) == (
             0.002, 0.010, 1, "opposite", "NdFeB")
-        # the calibration rule chosen once: bore + 2 mm to rim - 2 mm, 60 deg
-        assert m.footprint.span == pytest.approx(math.radians(60))
+        # the calibration rule chosen once: bore + 2 mm to rim - 2 mm, 40 deg, and the
+        # materials as the study's Maxwell models saw them
+        assert m.footprint.span == pytest.approx(math.radians(40))
+        assert d.flywheel.material == "Al-Maxwell"
         assert m.footprint.r_outer == pytest.approx(d.flywheel.d_o / 2 - 0.002)
         assert m.footprint.r_inner == pytest.approx(d.flywheel.d_i / 2 + 0.002)
     coil = load_design(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
@@ -112,8 +114,8 @@ def test_unknown_materials(rp, repo_root):
 
 
 def test_overlaps_and_inconsistent_tables(rp, repo_root):
-    with pytest.raises(InputError, match=r"magnets\.segments = 9.*overlap each other"):
-        parse_design(with_(rp, magnets__segments=9))
+    with pytest.raises(InputError, match=r"magnets\.segments = 10.*overlap each other"):
+        parse_design(with_(rp, magnets__segments=10))
     coil = load_toml(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
     mag = {"footprint": {"shape": "circle", "radius": "10 mm", "centre_radius": "61 mm"}}
     with pytest.raises(InputError, match="coil footprint overlaps a magnet"):

@@ -84,6 +84,9 @@ def test_transmission_conversions_reproduce_the_study():
     assert linear_velocity_range(100.0, RackPinion(0.02)) == (0.0, pytest.approx(1.0))
     v_max = linear_velocity_range(100.0, BallScrew(0.002))[1]
     assert v_max == pytest.approx(0.002 * 100 / (2 * math.pi))
+    # the study says this range "maps to only 0.1 m/s": with its own r = L/(2π) it is
+    # 0.0318 m/s (0.1 m/s would be 100 rad/s × L/2); the toolkit must not copy that
+    assert v_max == pytest.approx(0.0318, rel=1e-3) and v_max < 0.1 / 3
 
 
 def test_strut_curve_and_csv(tmp_path):

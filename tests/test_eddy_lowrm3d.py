@@ -134,9 +134,9 @@ def test_thickness_uniform_field_reproduces_the_disc_plane_model(rp):
 
 
 def test_mesh_convergence_and_comparison_opposite_poles(rp):
-    """Check (4): coarse/normal differ by 0.08 %, normal/fine by 0.004 % (benchmark: 0.0363967,
-    0.0363673, 0.036366; irregular high observed order, the layer count grows 2/3/5). The
-    full field gives 3-D/disc-plane = 1.0012: asserted 1.000–1.004 on the normal mesh."""
+    """Check (4): coarse/normal differ by 0.003 % (0.0522926, 0.0522943; the layer count grows
+    2/3/5). The full field gives 3-D/disc-plane = 1.0013: asserted 1.000–1.004 on the normal
+    mesh."""
     coarse = design_lowrm3d(rp, mesh="coarse", disc_plane=False).c_rot3d
     normal = design_lowrm3d(rp, mesh="normal")
     assert abs(coarse - normal.c_rot3d) < 2e-3 * normal.c_rot3d
@@ -179,7 +179,7 @@ def test_bad_mesh_level_and_cli(rp, repo_root, capsys):
     import json
 
     out = json.loads(capsys.readouterr().out)
-    assert out["c_rot_disc_plane"] == pytest.approx(0.03632, rel=2e-3)
+    assert out["c_rot_disc_plane"] == pytest.approx(0.05223, rel=2e-3)
     assert out["ratio"] == pytest.approx(out["c_rot3d"] / out["c_rot_disc_plane"])
     assert main(["eddy", "lowrm3d", path, "--mesh", "coarse"]) == 0
     assert "ratio 3-D / disc-plane" in capsys.readouterr().out

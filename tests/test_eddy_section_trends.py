@@ -90,21 +90,26 @@ def test_coil_damping_grows_as_current_squared_with_linear_iron(coil_base):
 
 
 def test_arc_and_circle_close_with_the_difference_from_the_footprint(base, ref):
-    """Equal areas (2564 mm²): the arc reaches further out (a longer torque arm,
+    """Equal areas (1709 mm²): the arc reaches further out (a longer torque arm,
     larger ∫ r² dA) and its currents close over a longer radial extent, so it damps a
     little more, as in the study. Both models say the same."""
-    circle = _with(base, "magnets", footprint={"shape": "circle", "radius": "28.6 mm",
-                                                "centre_radius": "42.4 mm"})
+    circle = _with(base, "magnets", footprint={"shape": "circle", "radius": "23.3 mm",
+                                                "centre_radius": "47.7 mm"})
     cc = curve(circle)
     ratio = cc.c_rot / ref.c_rot
     assert 0.75 < ratio < 1.0
-    assert ratio == pytest.approx(cc.c_rot_quasi3d / ref.c_rot_quasi3d, rel=0.02)
+    # at 25 rad/s the reaction field is still weak: the section curve keeps the quasi-3-D
+    # ratio; the 0-100 rad/s fit then falls a little further for the circle, whose centre
+    # sits further out (47.7 vs 41.5 mm: a faster rim brings the reaction field in sooner)
+    low = (cc.torque[1] / cc.speeds[1]) / (ref.torque[1] / ref.speeds[1])
+    assert low == pytest.approx(cc.c_rot_quasi3d / ref.c_rot_quasi3d, rel=0.01)
+    assert ratio < low
     arms = []
     for data in (base, circle):
         fp = build_layout(parse_design(data), fields=False).regions[0].footprint
         x, y, w = fp.quadrature(24)
         arms.append(float(np.sum(w * (x**2 + y**2))))
-        assert fp.area == pytest.approx(2564e-6, rel=3e-3)  # radius rounded to 0.1 mm
+        assert fp.area == pytest.approx(1709e-6, rel=3e-3)  # radius rounded to 0.1 mm
     assert arms[1] < arms[0]
 
 
