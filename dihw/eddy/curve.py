@@ -47,9 +47,11 @@ import numpy as np
 
 from dihw.eddy import design as d
 from dihw.eddy.assumptions import list_assumptions
+from dihw.eddy.core_flux import CoreFlux, check_core_saturation, core_flux_density, merge_core_flux
 from dihw.eddy.damping import design_damping
 from dihw.eddy.design import EddyDesign, build_transmission
 from dihw.eddy.fit import linear_fit, peak, two_region_fit
+from dihw.eddy.materials import get_core_material
 from dihw.eddy.section import MESH_LEVELS, build_section, section_problem
 from dihw.errors import InputError
 
@@ -131,6 +133,9 @@ class TorqueSpeedCurve:
         Wall time of assembly and all solves, s.
     name : str
         The design's name.
+    core_flux : CoreFlux or None
+        |B| in the coil cores and pole pieces (linear iron) over the 1 rad/s probe and
+        every speed solved, against the core's saturation (None without cores).
     """
 
     speeds: np.ndarray
@@ -157,6 +162,17 @@ class TorqueSpeedCurve:
     solve_time: float = 0.0
     name: str = ""
     energy_balance_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    core_flux: CoreFlux | None = None
+
+    @property
+    def core_peak_flux_density(self) -> float:
+        """Peak |B| in the cores, T (NaN without cores)."""
+        return self.core_flux.peak if self.core_flux is not None else math.nan
+
+    @property
+    def core_saturation_margin(self) -> float:
+        """1 − peak core |B| / B_sat (NaN without cores; < 0.2 warns)."""
+        return self.core_flux.margin if self.core_flux is not None else math.nan
 
     @property
     def c_trans(self) -> float:
@@ -212,14 +228,32 @@ class TorqueSpeedCurve:
         return save_curve(self, out_dir, extra)
 
 
-def _solve(problem, section, speeds: np.ndarray):
-    sweep = problem.sweep(np.asarray(speeds, dtype=float) * section.r_mean)
+def _core_flux(problem, section, a, v: float, saturation: float) -> CoreFlux | None:
+    if not section.core_regions:
+        return None
+    return core_flux_density(problem, a, v, section.core_regions, saturation,
+                             flywheel_speed=v / section.r_mean)
+
+
+def _solve(problem, section, speeds: np.ndarray, saturation: float = math.nan):
+    """Torque (N·m), energy-balance errors, all balanced, worst core flux, per speed."""
+    from dihw.fem.postprocess import evaluate
+    from dihw.fem.results import Sweep
+
+    sols, fluxes = [], []
+    for v in np.asarray(speeds, dtype=float) * section.r_mean:
+        a, info = problem.solve_potential(float(v))
+        sols.append(evaluate(problem, a, float(v), 0.0, info))
+        fluxes.append(_core_flux(problem, section, a, float(v), saturation))
+    sweep = Sweep(tuple(sols))
     torque = sweep.drag * section.depth * section.r_mean
-    return torque, sweep.energy_balance_error, sweep.all_balanced
+    return torque, sweep.energy_balance_error, sweep.all_balanced, merge_core_flux(fluxes)
 
 
-def _probe_slope(problem, section) -> float:
-    """Low-Rm slope of the section torque, N·m·s/rad, from the eddy loss at ``_PROBE``.
+def _probe_slope(problem, section, saturation: float = math.nan,
+                 ) -> tuple[float, CoreFlux | None]:
+    """Low-Rm slope of the section torque, N·m·s/rad, from the eddy loss at ``_PROBE``,
+    and the core flux density of that (practically DC) field.
 
     c = loss D / Ω² (loss per unit depth): the loss is a sum of squares, exact to
     round-off at any small speed, while the Maxwell-stress drag there is a small
@@ -232,11 +266,12 @@ def _probe_slope(problem, section) -> float:
     cond = f.sigma > 0
     loss = float(np.sum(np.where(cond, np.abs(f.J_eddy) ** 2 / np.where(cond, f.sigma, 1.0),
                                  0.0) * f.dx))
-    return loss * section.depth / _PROBE**2
+    flux = _core_flux(problem, section, a, _PROBE * section.r_mean, saturation)
+    return loss * section.depth / _PROBE**2, flux
 
 
 def _low_speed_slope(section, refine: float) -> float:
-    return _probe_slope(section_problem(section, _PROBE, refine=refine), section)
+    return _probe_slope(section_problem(section, _PROBE, refine=refine), section)[0]
 
 
 def _like_correction(design: EddyDesign, section, refine: float) -> tuple[float, float]:
@@ -328,13 +363,16 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
     # for twice the last speed, so the search for the peak needs no new problem
     top = float(sp.max()) * (_EXTEND_TO if default else 1.0)
     problem = section_problem(section, top, refine=refine)
-    c_s = _probe_slope(problem, section)
-    torque, err, ok = _solve(problem, section, sp)
+    b_sat = (get_core_material(design.coils.core).saturation_flux_density
+             if design.coils is not None else math.nan)
+    c_s, flux_probe = _probe_slope(problem, section, b_sat)
+    torque, err, ok, flux = _solve(problem, section, sp, b_sat)
     step = float(sp[1] - sp[0]) if default else 0.0
     while default and int(np.argmax(torque)) == sp.size - 1 and sp[-1] + step <= top + 1e-9:
         more = sp[-1] + step * np.arange(1, _BATCH + 1)
         more = more[more <= top + 1e-9]
-        t_more, e_more, ok_more = _solve(problem, section, more)
+        t_more, e_more, ok_more, f_more = _solve(problem, section, more, b_sat)
+        flux = merge_core_flux([flux, f_more])
         sp, torque = np.concatenate([sp, more]), np.concatenate([torque, t_more])
         err, ok = np.concatenate([err, e_more]), ok and ok_more
     # at standstill a DC field exerts no drag: the stress integral's round-off is not a torque
@@ -354,6 +392,9 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
         raise InputError("design", design.name, "the quasi-3-D model gives no correction "
                          "for this configuration")
     corrected = k * torque
+    flux = merge_core_flux([flux_probe, flux])
+    if flux is not None:
+        check_core_saturation(flux, design.name, design.coils.core)
     line = linear_fit(sp, corrected, max_speed=fit_max)
     hinge = two_region_fit(sp, corrected, break_speed=break_speed, max_speed=fit_max) \
         if np.any(sp > break_speed) and np.any((sp > 0) & (sp <= break_speed)) else None
@@ -369,7 +410,7 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
         c_rot_quasi3d=float(q.c_rot), c_section=c_s, fit_max=float(fit_max),
         break_speed=float(break_speed), mesh=mesh, n_dofs=int(problem.n_dofs),
         solve_time=time.perf_counter() - t0, name=design.name,
-        energy_balance_error=np.asarray(err, dtype=float))
+        energy_balance_error=np.asarray(err, dtype=float), core_flux=flux)
 
 
 #: Unit suffix of each rate of :func:`section_case` in the study summary CSV headers.
@@ -382,6 +423,7 @@ RATE_UNITS = {
     "peak_speed": "rad_s",
     "c_rot_quasi3d": "N_m_s_rad",
     "c_section": "N_m_s_rad",
+    "core_peak_flux_density": "T",
 }
 
 
@@ -404,7 +446,8 @@ def section_case(inputs: dict, speeds: list[float], fit: dict, options: dict) ->
     -------
     dict
         ``rates`` (c_rot and c_rot_low/high N·m·s/rad, r2, c_trans N·s/m, peak torque N·m
-        and speed rad/s, the correction and its parts, energy balance) and ``curve``
+        and speed rad/s, the correction and its parts, energy balance, coil-core peak
+        flux density T and saturation margin) and ``curve``
         (speed_rad_s, torque_N_m, torque_section_N_m).
     """
     from dihw.eddy.design import parse_design
@@ -424,6 +467,8 @@ def section_case(inputs: dict, speeds: list[float], fit: dict, options: dict) ->
         "field_factor": c.field_factor, "c_rot_quasi3d": c.c_rot_quasi3d,
         "c_section": c.c_section, "energy_balance_ok": c.energy_balance_ok,
         "n_dofs": c.n_dofs,
+        "core_peak_flux_density": c.core_peak_flux_density,
+        "core_saturation_margin": c.core_saturation_margin,
     }
     return {"rates": rates,
             "curve": {"speed_rad_s": c.speeds.tolist(), "torque_N_m": c.torque.tolist(),

@@ -34,8 +34,11 @@ def summary_dict(curve) -> dict:
     linear_velocity_range (m/s), correction_scale and its parts scale and
     field_factor, c_rot_quasi3d and c_section (N·m·s/rad), transmission_ratio_rad_m,
     energy_balance_ok, fit_range_rad_s, break_speed_rad_s, mesh, n_dofs,
-    solve_time_s, speeds_rad_s, torque_N_m, assumptions.
+    solve_time_s, core_peak_flux_density and core_mean_flux_density (T, the coil
+    cores' |B| over all speeds; None without cores), core_saturation_flux_density (T),
+    core_saturation_margin (1 − peak / B_sat), speeds_rad_s, torque_N_m, assumptions.
     """
+    flux = curve.core_flux
     return clean_json({
         "name": curve.name,
         "c_rot": curve.c_rot,
@@ -58,6 +61,10 @@ def summary_dict(curve) -> dict:
         "mesh": curve.mesh,
         "n_dofs": curve.n_dofs,
         "solve_time_s": curve.solve_time,
+        "core_peak_flux_density": flux.peak if flux is not None else None,
+        "core_mean_flux_density": flux.mean if flux is not None else None,
+        "core_saturation_flux_density": flux.saturation if flux is not None else None,
+        "core_saturation_margin": flux.margin if flux is not None else None,
         "speeds_rad_s": curve.speeds,
         "torque_N_m": curve.torque,
         "assumptions": list(curve.assumptions),

@@ -68,6 +68,9 @@ class Section:
         Smallest feature sizes used for the mesh (m).
     layout : Layout
         The disc-plane layout the section was cut from.
+    core_regions : tuple of str
+        Names of the coil-core and pole-piece regions (linear iron: their flux
+        density is checked against saturation, :mod:`dihw.eddy.core_flux`).
     """
 
     length: float
@@ -80,6 +83,7 @@ class Section:
     band: float
     sizes: dict = field(default_factory=dict)
     layout: Layout | None = None
+    core_regions: tuple[str, ...] = ()
 
 
 def _blocks(fps, r_m):
@@ -162,6 +166,7 @@ def build_section(design: d.EddyDesign) -> Section:
     mats = {"air": air, "gap_lo": air, "gap_hi": air,
             "disc": FieldMaterial.conductor(sigma, mu_r=mu_disc, name="disc")}
     widths = []
+    cores: list[str] = []
     for i, ((kind, _fp, side, pol, gap, height, extra), (xc, w)) in enumerate(
             zip(parts, spans, strict=True)):
         y0, y1 = _vertical(side, t, gap, height)
@@ -181,6 +186,7 @@ def build_section(design: d.EddyDesign) -> Section:
         elif kind == "pole":
             rects.append(Rect(name, x0, x1, y0, y1))
             mats[name] = FieldMaterial.iron(extra["mu"], name="pole piece")
+            cores.append(name)
         else:
             if w is None:
                 raise InputError("coils.coverage", "ring", "a coil cannot be a complete ring")
@@ -189,6 +195,7 @@ def build_section(design: d.EddyDesign) -> Section:
             rects += [Rect(name, x0, x1, y0, y1), Rect(f"{name}_wl", x0 - ww, x0, y0, y1),
                       Rect(f"{name}_wr", x1, x1 + ww, y0, y1)]
             mats[name] = FieldMaterial.iron(extra["mu"], name="coil core")
+            cores.append(name)
             # +J on the left, −J on the right magnetises the core along +y
             mats[f"{name}_wl"] = FieldMaterial.coil(j, name="winding")
             mats[f"{name}_wr"] = FieldMaterial.coil(-j, name="winding")
@@ -197,7 +204,8 @@ def build_section(design: d.EddyDesign) -> Section:
     sizes = dict(thickness=t, band=band, gap=min(gaps),
                  height=min(p[5] for p in parts),
                  width=min(widths) if widths else length)
-    return Section(length, r_m, depth, t, tuple(rects), mats, y_box, band, sizes, layout)
+    return Section(length, r_m, depth, t, tuple(rects), mats, y_box, band, sizes, layout,
+                   tuple(cores))
 
 
 def section_problem(section: Section, max_speed: float, refine: float = 1.0,
