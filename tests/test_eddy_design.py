@@ -47,7 +47,7 @@ def test_base_designs_load_with_si_values(repo_root):
         assert m.footprint.r_outer == pytest.approx(d.flywheel.d_o / 2 - 0.002)
         assert m.footprint.r_inner == pytest.approx(d.flywheel.d_i / 2 + 0.002)
     coil = load_design(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
-    assert coil.ampere_turns == pytest.approx(1000.0) and coil.magnets is None
+    assert coil.ampere_turns == pytest.approx(100.0) and coil.magnets is None  # 50 turns, 2 A
 
 
 def test_defaults_are_stated_in_the_assumptions(rp):

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from dihw.eddy import parse_design, torque_speed_curve
+from dihw.eddy.core_flux import CoreSaturationWarning
 from dihw.eddy.design import build_disc
 from dihw.eddy.layout import build_layout
 from dihw.eddy.materials import get_magnet_material
@@ -83,10 +84,12 @@ def test_coil_damping_grows_as_current_squared_with_linear_iron(coil_base):
     assert c[2] / c[1] == pytest.approx(4.0, rel=1e-6)
     assert c[4] / c[1] == pytest.approx(16.0, rel=1e-6)
     assert curve(_with(coil_base, "coils", current="0 A")).c_rot == 0.0
-    # a ferrite core saturates (capped at its 0.38 T) where iron is still linear
-    f4, f8 = (curve(_with(coil_base, "coils", current=f"{i} A", core="ferrite")).c_rot
-              for i in (4, 8))
-    assert f8 / f4 < 0.5 * 4.0
+    # a ferrite core saturates (capped at its 0.38 T) where iron is still linear: the base's
+    # 50 turns need 80 A (4000 A-turns) for that; the section's linear core then warns
+    with pytest.warns(CoreSaturationWarning, match="ferrite"):
+        f40, f160 = (curve(_with(coil_base, "coils", current=f"{i} A", core="ferrite")).c_rot
+                     for i in (40, 160))
+    assert f160 / f40 < 0.5 * 16.0
 
 
 def test_arc_and_circle_close_with_the_difference_from_the_footprint(base, ref):

@@ -65,9 +65,10 @@ def test_coil_damping_grows_as_current_squared_until_the_core_saturates(coil_bas
     c = [c_rot(coil_base, "coils", current=f"{i} A") for i in (1, 2, 3, 4)]
     assert np.array(c) / c[0] == pytest.approx([1, 4, 9, 16], rel=1e-9)
     assert c_rot(coil_base, "coils", current="0 A") == 0.0
-    # ferrite saturates at 0.38 T: beyond it the damping stops growing as I²
-    f4, f8 = (c_rot(coil_base, "coils", current=f"{i} A", core="ferrite") for i in (4, 8))
-    assert f8 / f4 < 4.0 * 0.5
+    # ferrite saturates at 0.38 T (the base's 50 turns reach it near 70 A): beyond it the
+    # damping stops growing as I²
+    f40, f160 = (c_rot(coil_base, "coils", current=f"{i} A", core="ferrite") for i in (40, 160))
+    assert f160 / f40 < 16.0 * 0.5
 
 
 def test_base_design_is_mesh_converged_and_reports_its_correction(repo_root):

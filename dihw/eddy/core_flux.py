@@ -10,10 +10,14 @@ passes ``SATURATION_WARNING_FRACTION`` of the core material's B_sat.
 
 The peak includes the field concentration at the core's corners, where a 2-D
 field of a high-μ block is weakly singular (|B| ~ ρ^(−1/3) at a convex right
-angle): it grows slowly with mesh refinement and is the conservative number.
-The mean is mesh independent. The low-speed (DC) field is the largest in the
-core — the eddy currents' reaction opposes it — and the curve evaluates both
-the 1 rad/s probe and every speed solved.
+angle): it grows slowly with mesh refinement (coil base at 4 A: 0.059, 0.064,
+≥ 0.079 T on the coarse, normal and fine meshes) and is the conservative number.
+The mean is mesh independent (0.0146–0.0147 T on the same meshes). The DC
+field is NOT the worst case for the peak: the eddy currents' reaction lowers
+the core's mean |B| with speed (coil base at 4 A: 0.0147 T at rest, 0.0103 T at
+300 rad/s) but skews the field onto the core's trailing corner next to the
+disc, whose peak rises from 0.045 T at rest to 0.064 T near 130 rad/s. So the
+curve evaluates the 1 rad/s probe (practically DC) and every speed solved.
 """
 
 from __future__ import annotations

@@ -47,7 +47,13 @@ import numpy as np
 
 from dihw.eddy import design as d
 from dihw.eddy.assumptions import list_assumptions
-from dihw.eddy.core_flux import CoreFlux, check_core_saturation, core_flux_density, merge_core_flux
+from dihw.eddy.core_flux import (
+    SATURATION_WARNING_FRACTION,
+    CoreFlux,
+    check_core_saturation,
+    core_flux_density,
+    merge_core_flux,
+)
 from dihw.eddy.damping import design_damping
 from dihw.eddy.design import EddyDesign, build_transmission
 from dihw.eddy.fit import linear_fit, peak, two_region_fit
@@ -79,7 +85,9 @@ SECTION_ASSUMPTIONS = (
     "dependence (peak, fall) that of the section; the reaction field's 3-D closure is not "
     "modelled",
     "section materials linear: magnets at their recoil permeability, iron cores, pole "
-    "pieces and back iron at constant permeability (no saturation in the section)",
+    "pieces and back iron at constant permeability (no saturation in the section); the "
+    "cores' peak |B| over all speeds is checked against the core's saturation flux density "
+    f"(CoreSaturationWarning above {100 * SATURATION_WARNING_FRACTION:g} %)",
     f"coil windings: layers {1e3 * d.DEFAULT_WINDING_THICKNESS:g} mm thick either side of "
     "the core, as tall as the core, uniform current density",
     "like poles: currents close through the disc thickness (closure 1), k = local "
