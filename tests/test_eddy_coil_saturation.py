@@ -84,3 +84,13 @@ def test_study_rows_carry_the_core_flux(coil_base):
     rates = section_case(inputs, SPEEDS, {}, {"mesh": "coarse", "extend": False})["rates"]
     assert 0 < rates["core_peak_flux_density"] < 0.1
     assert 0.9 < rates["core_saturation_margin"] < 1.0
+
+
+def test_curve_cli_prints_the_core_flux(repo_root, tmp_path, capsys):
+    from dihw.cli import main
+
+    design = repo_root / "designs" / "eddy_coil_rack_pinion_base.toml"
+    assert main(["eddy", "curve", str(design), "--out", str(tmp_path), "--speeds", "0,50,100",
+                 "--mesh", "coarse"]) == 0
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if "coil core |B|" in ln)
+    assert line.endswith("% of B_sat 2.15 T")

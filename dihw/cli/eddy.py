@@ -147,6 +147,10 @@ def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_dampi
         ("c_rot, quasi-3-D low speed", f"{result.c_rot_quasi3d:.5g} N·m·s/rad", ""),
         ("energy balance (all speeds)", "ok" if result.energy_balance_ok else "FAILED", ""),
     ]
+    f = result.core_flux
+    if f is not None:
+        rows.append(("coil core |B| peak / mean", f"{f.peak:.3g} / {f.mean:.3g} T",
+                     f"{100 * f.fraction:.3g} % of B_sat {f.saturation:g} T"))
     for name, value, note in rows:
         click.echo(f"{name:32s} {value:>24s}  {note}")
     click.echo(f"target {target.target:g} N·s/m: design gives {target.ratio:.3g} x target; "
