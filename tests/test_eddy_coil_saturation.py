@@ -45,6 +45,8 @@ def test_base_stays_below_saturation_at_the_top_current(at_2a_4a):
     assert f.saturation == b_sat
     assert [r[0] for r in f.by_region] == ["coil0", "coil1"]  # both cores, no windings
     assert 0 < f.mean < f.peak < SATURATION_WARNING_FRACTION * b_sat
+    # the eddy reaction skews the core field onto a corner: the peak is not the DC one
+    assert f.peak_speed == pytest.approx(100.0)
     assert c4.core_saturation_margin == pytest.approx(1 - f.peak / b_sat, rel=1e-12)
     # 200 A-turns on a 20 mm core: mean |B| of order mu0 x 200 A / 20 mm = 0.013 T
     assert 0.5 < f.mean / (4e-7 * math.pi * 200.0 / 0.020) < 2.0
