@@ -143,10 +143,16 @@ def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_dampi
                                                 " (not reached: last speed)")),
         ("strut range of the fit", f"{lo:.4g}-{hi:.4g} m/s", ""),
         ("correction k = scale x field", f"{result.correction_scale:.4g}",
-         f"= {result.scale:.4g} x {result.field_factor:.4g}"),
+         f"= {result.scale:.4g} x {result.field_factor:.4g}"
+         if result.slope_source == "disc-plane" else
+         f"= low-speed slope / section slope ({result.slope_source})"),
         ("c_rot, quasi-3-D low speed", f"{result.c_rot_quasi3d:.5g} N·m·s/rad", ""),
         ("energy balance (all speeds)", "ok" if result.energy_balance_ok else "FAILED", ""),
     ]
+    if result.slope_source == "lowrm3d":
+        rows.insert(-1, ("c_rot, 3-D low-Rm (like poles)",
+                         f"{result.c_rot_lowrm3d:.5g} N·m·s/rad",
+                         f"mesh {result.lowrm3d_mesh}, ±{100 * result.lowrm3d_uncertainty:.2g} %"))
     for name, value, note in rows:
         click.echo(f"{name:32s} {value:>24s}  {note}")
     click.echo(f"target {target.target:g} N·s/m: design gives {target.ratio:.3g} x target; "

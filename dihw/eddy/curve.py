@@ -22,10 +22,13 @@ far pole face cancels more: a 2-D sheet's field decays like atan, not like a
 3-D face's solid angle), which is why the field factor exceeds 1 for short
 magnets (1.5 for the rack-and-pinion base).
 
-Like poles (and like coils) drive currents odd through the thickness; they
-close through the thickness at the radial ends, not in the plane, and the
-thin-disc model gives 0. There k = local geometry ∫r² dA / (r_m² A) ×
-the field factor of the same design with opposite poles. A complete ring is
+Like poles (and like coils) drive currents odd through the thickness that close
+through it, not in the plane, and the thin-disc model gives 0. There the
+low-speed slope comes from the full 3-D low-Rm solve instead
+(:mod:`dihw.eddy.like_poles`): k = c_rot3d / c_s, so the curve starts on the
+3-D answer (``slope_source`` "lowrm3d"; the 3-D mesh and its measured
+uncertainty are in the curve's fields and assumptions); k then has no
+closure × field split (``scale`` and ``field_factor`` NaN). A complete ring is
 axisymmetric: no EMF in either model, torque exactly 0.
 
 Mesh. ``mesh="normal"`` (refinement 0.5 of :func:`dihw.eddy.section.section_problem`:
@@ -50,6 +53,7 @@ from dihw.eddy.assumptions import list_assumptions
 from dihw.eddy.damping import design_damping
 from dihw.eddy.design import EddyDesign, build_transmission
 from dihw.eddy.fit import linear_fit, peak, two_region_fit
+from dihw.eddy.like_poles import MESH_FOR_CURVE, has_like_poles, like_pole_slope
 from dihw.eddy.section import MESH_LEVELS, build_section, section_problem
 from dihw.errors import InputError
 
@@ -80,8 +84,8 @@ SECTION_ASSUMPTIONS = (
     "pieces and back iron at constant permeability (no saturation in the section)",
     f"coil windings: layers {1e3 * d.DEFAULT_WINDING_THICKNESS:g} mm thick either side of "
     "the core, as tall as the core, uniform current density",
-    "like poles: currents close through the disc thickness (closure 1), k = local "
-    "geometry x the field factor of the opposite-pole design",
+    "like poles / like coils alone (disc-plane c_rot 0): k = 3-D low-Rm c_rot / section "
+    "low-speed slope (dihw.eddy.like_poles), the section's speed dependence kept",
 )
 
 
@@ -131,6 +135,18 @@ class TorqueSpeedCurve:
         Wall time of assembly and all solves, s.
     name : str
         The design's name.
+    energy_balance_error : ndarray
+        Relative F·v vs loss error of every FEM solve.
+    slope_source : str
+        What the low-speed slope k·c_section is: "disc-plane" (quasi-3-D c_rot),
+        "lowrm3d" (3-D low-Rm solve, like poles), "ring" (exactly 0) or "section"
+        (uncorrected).
+    c_rot_lowrm3d : float
+        The 3-D low-Rm c_rot the slope was set to, N·m·s/rad (NaN unless "lowrm3d").
+    lowrm3d_mesh : str
+        Its 3-D mesh level ("" unless "lowrm3d").
+    lowrm3d_uncertainty : float
+        Its stated relative mesh uncertainty (NaN unless "lowrm3d").
     """
 
     speeds: np.ndarray
@@ -157,6 +173,15 @@ class TorqueSpeedCurve:
     solve_time: float = 0.0
     name: str = ""
     energy_balance_error: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    slope_source: str = "disc-plane"
+    c_rot_lowrm3d: float = math.nan
+    lowrm3d_mesh: str = ""
+    lowrm3d_uncertainty: float = math.nan
+
+    @property
+    def c_rot_low_speed(self) -> float:
+        """Low-speed slope of the corrected curve k·c_section, N·m·s/rad."""
+        return self.correction_scale * self.c_section
 
     @property
     def c_trans(self) -> float:
@@ -235,29 +260,6 @@ def _probe_slope(problem, section) -> float:
     return loss * section.depth / _PROBE**2
 
 
-def _low_speed_slope(section, refine: float) -> float:
-    return _probe_slope(section_problem(section, _PROBE, refine=refine), section)
-
-
-def _like_correction(design: EddyDesign, section, refine: float) -> tuple[float, float]:
-    """(k, field factor) for like poles: local geometry × the opposite-pole field factor."""
-    sibling = {"like": ("magnets", "opposite"), "two_like": ("coils", "two_opposite")}
-    part = "magnets" if design.magnets is not None and design.magnets.configuration == "like" \
-        else "coils"
-    spec = getattr(design, part)
-    opp = design.model_copy(update={part: spec.model_copy(
-        update={"configuration": sibling[spec.configuration][1]})})
-    q = design_damping(opp)
-    c_s = _low_speed_slope(build_section(opp), refine)
-    ff = q.c_rot / (q.quasi3d.scale * c_s) if c_s > 0 and q.quasi3d.scale > 0 else 1.0
-    fps = [r.footprint for r in section.layout.regions]
-    xq = [fp.quadrature(16) for fp in fps]
-    r2a = sum(float(np.sum(w * (x**2 + y**2))) for x, y, w in xq)
-    area = sum(float(np.sum(w)) for _, _, w in xq)
-    geometry = r2a / (section.r_mean**2 * area)
-    return geometry * ff, ff
-
-
 def _ring_curve(design, sp, q, fit_max, break_speed, mesh, elapsed) -> TorqueSpeedCurve:
     """A complete ring alone: the unrolled section is uniform along x, so A_z = 0 and
     no EMF drives any current (exact in the section model; no solve needed)."""
@@ -273,7 +275,7 @@ def _ring_curve(design, sp, q, fit_max, break_speed, mesh, elapsed) -> TorqueSpe
         transmission=float(build_transmission(design.transmission).ratio),
         c_rot_quasi3d=float(q.c_rot), c_section=0.0, fit_max=float(fit_max),
         break_speed=float(break_speed), mesh=mesh, n_dofs=0, solve_time=elapsed,
-        name=design.name, energy_balance_error=zero)
+        name=design.name, energy_balance_error=zero, slope_source="ring")
 
 
 def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
@@ -340,16 +342,21 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
     # at standstill a DC field exerts no drag: the stress integral's round-off is not a torque
     torque = np.where(sp == 0, 0.0, torque)
     scale = q.quasi3d.scale
-    configs = {getattr(design.magnets, "configuration", None),
-               getattr(design.coils, "configuration", None)}
+    notes: list[str] = []
+    source, like = "disc-plane", None
     if ring or not c_s > 0:
-        k, ff, scale = 1.0, 1.0, 1.0
+        k, ff, scale, source = 1.0, 1.0, 1.0, "section"
     elif q.c_rot > 0 and math.isfinite(scale) and scale > 0:
         k = q.c_rot / c_s
         ff = k / scale
-    elif configs & {"like", "two_like"}:
-        k, ff = _like_correction(design, section, refine)
-        scale = k / ff
+        if has_like_poles(design):
+            notes.append("the like-pole part of this mixed design drives currents odd "
+                         "through the thickness that the disc-plane c_rot (and so k) leaves "
+                         "out: add dihw.eddy.lowrm3d's c_rot of that part alone for it")
+    elif has_like_poles(design):
+        like = like_pole_slope(design, MESH_FOR_CURVE[mesh])
+        k, ff, scale, source = like.c_rot / c_s, math.nan, math.nan, "lowrm3d"
+        notes.append(like.describe())
     else:
         raise InputError("design", design.name, "the quasi-3-D model gives no correction "
                          "for this configuration")
@@ -365,11 +372,15 @@ def torque_speed_curve(design: EddyDesign, speeds=None, *, mesh: str = "normal",
         scale=float(scale), field_factor=float(ff), c_rot=line.c, r2=line.r2,
         c_rot_segments=(hinge.c1, hinge.c2) if hinge else (math.nan, math.nan),
         peak_torque=pk, peak_speed=ps, peak_found=bool(found), energy_balance_ok=bool(ok),
-        assumptions=list_assumptions(design) + list(SECTION_ASSUMPTIONS), transmission=r,
+        assumptions=list_assumptions(design) + notes + list(SECTION_ASSUMPTIONS),
+        transmission=r,
         c_rot_quasi3d=float(q.c_rot), c_section=c_s, fit_max=float(fit_max),
         break_speed=float(break_speed), mesh=mesh, n_dofs=int(problem.n_dofs),
         solve_time=time.perf_counter() - t0, name=design.name,
-        energy_balance_error=np.asarray(err, dtype=float))
+        energy_balance_error=np.asarray(err, dtype=float), slope_source=source,
+        c_rot_lowrm3d=like.c_rot if like else math.nan,
+        lowrm3d_mesh=like.mesh if like else "",
+        lowrm3d_uncertainty=like.uncertainty if like else math.nan)
 
 
 #: Unit suffix of each rate of :func:`section_case` in the study summary CSV headers.
@@ -382,6 +393,8 @@ RATE_UNITS = {
     "peak_speed": "rad_s",
     "c_rot_quasi3d": "N_m_s_rad",
     "c_section": "N_m_s_rad",
+    "c_rot_low_speed": "N_m_s_rad",
+    "c_rot_lowrm3d": "N_m_s_rad",
 }
 
 
@@ -404,7 +417,9 @@ def section_case(inputs: dict, speeds: list[float], fit: dict, options: dict) ->
     -------
     dict
         ``rates`` (c_rot and c_rot_low/high N·m·s/rad, r2, c_trans N·s/m, peak torque N·m
-        and speed rad/s, the correction and its parts, energy balance) and ``curve``
+        and speed rad/s, the correction and its parts, energy balance, the low-speed
+        slope and, for like poles, the 3-D low-Rm c_rot it was set to and its relative
+        uncertainty) and ``curve``
         (speed_rad_s, torque_N_m, torque_section_N_m).
     """
     from dihw.eddy.design import parse_design
@@ -423,7 +438,8 @@ def section_case(inputs: dict, speeds: list[float], fit: dict, options: dict) ->
         "correction_scale": c.correction_scale, "scale": c.scale,
         "field_factor": c.field_factor, "c_rot_quasi3d": c.c_rot_quasi3d,
         "c_section": c.c_section, "energy_balance_ok": c.energy_balance_ok,
-        "n_dofs": c.n_dofs,
+        "n_dofs": c.n_dofs, "c_rot_low_speed": c.c_rot_low_speed,
+        "c_rot_lowrm3d": c.c_rot_lowrm3d, "lowrm3d_uncertainty": c.lowrm3d_uncertainty,
     }
     return {"rates": rates,
             "curve": {"speed_rad_s": c.speeds.tolist(), "torque_N_m": c.torque.tolist(),

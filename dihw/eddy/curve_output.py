@@ -32,7 +32,10 @@ def summary_dict(curve) -> dict:
     Keys: c_rot (N·m·s/rad), r2, c_rot_segments ([below, above] the break, N·m·s/rad),
     c_trans (N·s/m), peak_torque (N·m), peak_speed (rad/s), peak_found,
     linear_velocity_range (m/s), correction_scale and its parts scale and
-    field_factor, c_rot_quasi3d and c_section (N·m·s/rad), transmission_ratio_rad_m,
+    field_factor (NaN → None for like poles), c_rot_quasi3d and c_section (N·m·s/rad),
+    c_rot_low_speed (k·c_section, N·m·s/rad), slope_source ("disc-plane", "lowrm3d",
+    "ring", "section"), c_rot_lowrm3d (N·m·s/rad), lowrm3d_mesh and lowrm3d_uncertainty
+    (relative; like poles only), transmission_ratio_rad_m,
     energy_balance_ok, fit_range_rad_s, break_speed_rad_s, mesh, n_dofs,
     solve_time_s, speeds_rad_s, torque_N_m, assumptions.
     """
@@ -51,6 +54,11 @@ def summary_dict(curve) -> dict:
         "field_factor": curve.field_factor,
         "c_rot_quasi3d": curve.c_rot_quasi3d,
         "c_section": curve.c_section,
+        "c_rot_low_speed": curve.c_rot_low_speed,
+        "slope_source": curve.slope_source,
+        "c_rot_lowrm3d": curve.c_rot_lowrm3d,
+        "lowrm3d_mesh": curve.lowrm3d_mesh,
+        "lowrm3d_uncertainty": curve.lowrm3d_uncertainty,
         "transmission_ratio_rad_m": curve.transmission,
         "energy_balance_ok": curve.energy_balance_ok,
         "fit_range_rad_s": [0.0, curve.fit_max],

@@ -234,7 +234,7 @@ class DesignLowRm3D:
 
 def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"] = "normal",
                    field: Literal["3d", "axial", "mean"] = "3d", order: int = 2,
-                   disc_plane: bool = True) -> DesignLowRm3D:
+                   disc_plane: bool = True, layers: int | None = None) -> DesignLowRm3D:
     """3-D low-speed c_rot of ``design`` (an :class:`~dihw.eddy.EddyDesign`) and the ratio.
 
     Parameters
@@ -250,6 +250,10 @@ def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"]
         Element order of φ.
     disc_plane : bool
         Also compute the disc-plane c_rot for the ratio (NaN otherwise).
+    layers : int, optional
+        Element layers through the thickness instead of the level's (the in-plane mesh
+        stays the level's): the refinement that matters for like poles, whose currents
+        are odd through the thickness.
     """
     from dihw.eddy.damping import design_damping
     from dihw.eddy.design import build_transmission
@@ -264,7 +268,11 @@ def design_lowrm3d(design: EddyDesign, mesh: Literal["coarse", "normal", "fine"]
     disc = layout.disc
     faces = list(layout.faces)
     fps = tuple(r.footprint for r in layout.regions)
-    f, layers = MESH_LEVELS[mesh]
+    f, level_layers = MESH_LEVELS[mesh]
+    if layers is None:
+        layers = level_layers
+    elif not (isinstance(layers, int) and layers >= 1):
+        raise InputError("layers", layers, "must be an integer ≥ 1")
     smallest = min(min(fp.r_max - fp.r_min, fp.section_length) for fp in fps)
     h_fp = smallest / (12.0 * f)
     h_far = max(h_fp, 0.5 * (disc.d_o - disc.d_i) / (6.0 * f))

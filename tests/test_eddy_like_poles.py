@@ -1,0 +1,123 @@
+"""Like poles: the torque–speed curve's low-speed slope comes from the 3-D low-Rm solver.
+
+Measured (benchmarks/eddy_like_poles_mesh.py; rack-and-pinion base with like poles,
+σ 3.8e7 S/m, 40° arc): c_rot3d coarse 0.00194907, normal 0.00193565, fine 0.00193186
+N·m·s/rad, observed order 3.1, Richardson 0.0019304 (coarse +0.97 %, normal +0.27 %);
+coarse is ≤ 1.03 % high on five like designs, hence the stated ±1.5 % of the coarse mesh
+the normal curve uses. Layers alone (normal in-plane) 2/3/5/8: 0.00194142/0.00193565/
+0.00193333/0.00193263. Opposite poles 3-D 0.052294. Curve c_rot (fit 0–100 rad/s): like
+0.0019415, opposite 0.046421, ratio 4.18 % (the old opposite-field-factor assumption gave
+6.74 %).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from dihw.eddy import load_design, torque_speed_curve
+from dihw.eddy.like_poles import UNCERTAINTY, has_like_poles, like_pole_slope
+from dihw.eddy.lowrm3d import design_lowrm3d
+from dihw.errors import InputError
+
+SPEEDS = np.linspace(0.0, 100.0, 11)  # the fit range: the like curve is linear there
+
+
+def _config(design, part, config):
+    return design.model_copy(update={part: getattr(design, part).model_copy(
+        update={"configuration": config})})
+
+
+@pytest.fixture(scope="module")
+def rp(repo_root):
+    return load_design(repo_root / "designs" / "eddy_rack_pinion_base.toml")
+
+
+@pytest.fixture(scope="module")
+def like(rp):
+    return _config(rp, "magnets", "like")
+
+
+@pytest.fixture(scope="module")
+def like_curve(like):
+    return torque_speed_curve(like, SPEEDS, mesh="normal")
+
+
+@pytest.fixture(scope="module")
+def like_coarse3d(like):
+    return design_lowrm3d(like, mesh="coarse", disc_plane=False)
+
+
+def test_like_curve_starts_on_the_3d_lowrm_c_rot(like_curve, like_coarse3d):
+    c = like_curve
+    assert c.slope_source == "lowrm3d" and c.lowrm3d_mesh == "coarse"
+    assert c.c_rot_quasi3d < 1e-20  # the disc-plane model is blind to like poles
+    # same 3-D mesh, same solve: the curve's slope IS the 3-D answer (to round-off)
+    assert c.c_rot_low_speed == pytest.approx(like_coarse3d.c_rot3d, rel=1e-9)
+    assert c.c_rot_lowrm3d == pytest.approx(like_coarse3d.c_rot3d, rel=1e-9)
+    # and within the stated uncertainty of the Richardson value 0.0019304 (benchmark)
+    assert c.lowrm3d_uncertainty == UNCERTAINTY["coarse"] == 0.015
+    assert c.c_rot_low_speed == pytest.approx(0.0019304, rel=c.lowrm3d_uncertainty)
+    # the first sample sits on that slope: the reaction field is tiny at 10 rad/s
+    assert c.torque[1] / c.speeds[1] == pytest.approx(c.c_rot_low_speed, rel=0.01)
+    assert c.energy_balance_ok and math.isnan(c.scale) and math.isnan(c.field_factor)
+
+
+def test_like_curve_says_where_its_slope_comes_from(like_curve):
+    s = like_curve.summary()
+    assert s["slope_source"] == "lowrm3d" and s["lowrm3d_mesh"] == "coarse"
+    assert s["lowrm3d_uncertainty"] == 0.015 and s["scale"] is None
+    assert s["c_rot_lowrm3d"] == pytest.approx(s["c_rot_low_speed"], rel=1e-12)
+    text = [a for a in s["assumptions"] if a.startswith("like poles: the low-speed slope")]
+    assert len(text) == 1 and "mesh 'coarse'" in text[0] and "±1.5 %" in text[0]
+    assert not any("field factor of the opposite-pole" in a for a in s["assumptions"])
+
+
+def test_like_over_opposite_is_a_small_fraction(rp, like_curve, like_coarse3d):
+    opposite = torque_speed_curve(rp, SPEEDS, mesh="normal")
+    assert opposite.slope_source == "disc-plane" and math.isnan(opposite.c_rot_lowrm3d)
+    ratio = like_curve.c_rot / opposite.c_rot
+    # measured 0.0418 (default speeds); the like slope carries ±1.5 % (mesh), the fits of
+    # 11 vs 31 speeds differ by < 0.5 %
+    assert ratio == pytest.approx(0.0418, rel=0.02)
+    assert ratio < 0.10
+    # the same ratio at low speed, both from the 3-D solver: 0.0372 coarse, 0.0369 normal
+    opp3d = design_lowrm3d(rp, mesh="coarse", disc_plane=False).c_rot3d
+    assert like_coarse3d.c_rot3d / opp3d == pytest.approx(0.0369, rel=0.015)
+
+
+def test_like_pole_mesh_convergence(like, like_coarse3d):
+    """Coarse and normal agree to 1 % and converge from above (measured 0.69 %, order 3.1);
+    more layers through the thickness, where like-pole currents vary (odd in z), move the
+    coarse value by 0.51 % (2 → 5 layers): within the stated ±1.5 %."""
+    normal = design_lowrm3d(like, mesh="normal", disc_plane=False).c_rot3d
+    c = like_coarse3d.c_rot3d
+    assert 0 < c / normal - 1 < 0.01
+    layers5 = design_lowrm3d(like, mesh="coarse", disc_plane=False, layers=5).c_rot3d
+    assert 0 < c / layers5 - 1 < 0.008
+    assert abs(c / 0.0019304 - 1) < UNCERTAINTY["coarse"]
+
+
+def test_two_like_coils_take_the_3d_slope_too(repo_root):
+    coil = load_design(repo_root / "designs" / "eddy_coil_rack_pinion_base.toml")
+    two_like = _config(coil, "coils", "two_like")
+    c = torque_speed_curve(two_like, SPEEDS, mesh="coarse")
+    assert c.slope_source == "lowrm3d" and c.lowrm3d_mesh == "coarse"
+    ref = design_lowrm3d(two_like, mesh="coarse", disc_plane=False).c_rot3d
+    assert c.c_rot_low_speed == pytest.approx(ref, rel=1e-9)
+    # benchmark: coarse 3.18396e-05, Richardson 3.1576e-05 (+0.83 %)
+    assert ref == pytest.approx(3.1576e-05, rel=UNCERTAINTY["coarse"])
+    # the two_opposite coil base's curve c_rot is 3.353e-4: like coils give ~9 % of it
+    assert 0.05 < c.c_rot / 3.353e-4 < 0.10
+
+
+def test_bad_inputs(rp, like):
+    assert has_like_poles(like) and not has_like_poles(rp)
+    with pytest.raises(InputError, match="no like poles"):
+        like_pole_slope(rp)
+    with pytest.raises(InputError, match="mesh"):
+        like_pole_slope(like, mesh="huge")
+    with pytest.raises(InputError, match="layers"):
+        design_lowrm3d(like, mesh="coarse", layers=0)
