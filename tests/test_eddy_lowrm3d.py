@@ -9,8 +9,9 @@ field plus its radial components add only ~0.1 %: the thin disc (t = 5 mm under 
 radial/tangential components): the through-thickness variation of B_z adds +0.20 %, the
 in-plane components take back −0.07 %. One-sided magnets: the field falls across the
 thickness, 3-D/disc-plane 1.035 (B_z(z) alone +6.9 %, in-plane components −3.1 %). Like
-poles: the disc-plane model gives 0, 3-D 0.0338 of the opposite-pole value. Ball-screw
-base: 1.0014, one-sided 1.0395, like 0.0380. The tests assert these bands on cheaper meshes.
+poles: the disc-plane model gives 0, 3-D 0.0369 of the opposite-pole value (re-measured
+after the σ 3.8e7 / 40° recalibration, benchmarks/eddy_like_poles_mesh.py). Ball-screw
+base: 1.0014, one-sided 1.0395. The tests assert these bands on cheaper meshes.
 """
 
 from __future__ import annotations
@@ -152,8 +153,9 @@ def test_like_poles_and_one_sided(rp):
     like = design_lowrm3d(_config(rp, "like"), mesh="coarse")
     one = design_lowrm3d(_config(rp, "one_sided"), mesh="coarse")
     assert like.c_rot_disc_plane == 0.0 and math.isnan(like.ratio)
-    # benchmark (fine): like/opposite 0.0338 (extrapolated 0.0337), coarse 0.0347
-    assert 0.031 < like.c_rot3d / opposite < 0.037
+    # benchmarks/eddy_like_poles_mesh.py (σ 3.8e7, 40° arc): like coarse 0.00194907,
+    # Richardson 0.0019304; opposite coarse 0.052293: like/opposite coarse 0.0373, ~0.0369
+    assert 0.0355 < like.c_rot3d / opposite < 0.0385
     # benchmark (fine): one-sided 3-D/disc-plane 1.035: the field falls across the thickness
     assert 1.025 < one.ratio < 1.045
 

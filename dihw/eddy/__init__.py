@@ -10,7 +10,8 @@
 * study evaluators "section" (FEM) and "quasi3d" (cheap) for :mod:`dihw.study`.
 
 Known limits: the reaction field (peak speed) is the section's, not 3-D; like
-poles use a through-thickness closure assumption; coils are low (small cores).
+poles take their low-speed slope from the 3-D low-Rm solve (:mod:`dihw.eddy.like_poles`)
+but their speed dependence from the section; coils are low (small cores).
 """
 
 from dihw.eddy.assumptions import list_assumptions

@@ -28,9 +28,23 @@ layers 2/3/5/8 at the normal in-plane size give 0.00194142/0.00193565/
 0.00193333/0.00193263 (layers alone move it 0.45 %), in-plane sizes
 coarse/normal/fine at 5 layers 0.00193909/0.00193333/0.00193186 (0.37 %). So
 the odd-through-thickness currents are resolved already by 2–3 P2 layers: no
-like-pole-specific refinement is needed. Coarse and normal agreed to 0.55–0.75 %
-on five more like designs (ball-screw base, two_like coils, a 10 mm disc, a
-circular footprint, four segments); :data:`UNCERTAINTY` states bounds from these.
+like-pole-specific refinement is needed. Error of each level against its own
+Richardson value on more like designs:
+
+=============================  ========  ========  ========  =====
+design (like)                  coarse    normal    fine      order
+=============================  ========  ========  ========  =====
+ball-screw base                +0.91 %   +0.35 %   +0.14 %   2.3
+coil base, two_like coils      +0.83 %   +0.26 %   +0.08 %   2.9
+rack-and-pinion, 10 mm disc    +1.03 %   +0.29 %   +0.08 %   3.1
+rack-and-pinion, Ø20 circle    +0.92 %   +0.26 %   +0.07 %   3.1
+=============================  ========  ========  ========  =====
+
+(four segments: coarse − normal 0.70 %, fine not affordable). Every level
+converges from above; :data:`UNCERTAINTY` rounds the largest error up. The
+coarse 3-D solve costs 0.3–5 s (normal 1.3–21 s), a small part of a like-pole
+curve (the section at ~61 speeds, since the like-pole torque has not peaked by
+300 rad/s).
 """
 
 from __future__ import annotations
