@@ -121,3 +121,17 @@ def test_bad_inputs(rp, like):
         like_pole_slope(like, mesh="huge")
     with pytest.raises(InputError, match="layers"):
         design_lowrm3d(like, mesh="coarse", layers=0)
+
+
+def test_cli_curve_reports_the_3d_slope(repo_root, tmp_path, capsys):
+    from dihw.cli import main
+
+    text = (repo_root / "designs" / "eddy_rack_pinion_base.toml").read_text()
+    assert 'configuration = "opposite"' in text
+    path = tmp_path / "like.toml"
+    path.write_text(text.replace('configuration = "opposite"', 'configuration = "like"'))
+    assert main(["eddy", "curve", str(path), "--out", str(tmp_path / "out"),
+                 "--speeds", "0:100:6", "--mesh", "coarse"]) == 0
+    out = capsys.readouterr().out
+    assert "c_rot, 3-D low-Rm (like poles)" in out and "mesh coarse, ±1.5 %" in out
+    assert "(lowrm3d)" in out

@@ -146,7 +146,9 @@ def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_dampi
          f"= {result.scale:.4g} x {result.field_factor:.4g}"
          if result.slope_source == "disc-plane" else
          f"= low-speed slope / section slope ({result.slope_source})"),
-        ("c_rot, quasi-3-D low speed", f"{result.c_rot_quasi3d:.5g} N·m·s/rad", ""),
+        ("c_rot, quasi-3-D low speed", f"{result.c_rot_quasi3d:.5g} N·m·s/rad"
+         if result.slope_source != "lowrm3d" else "0 N·m·s/rad",
+         "" if result.slope_source != "lowrm3d" else "disc-plane model blind to like poles"),
         ("energy balance (all speeds)", "ok" if result.energy_balance_ok else "FAILED", ""),
     ]
     if result.slope_source == "lowrm3d":
