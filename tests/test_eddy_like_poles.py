@@ -1,8 +1,8 @@
 """Like poles: the torque–speed curve's low-speed slope comes from the 3-D low-Rm solver.
 
 Measured (benchmarks/eddy_like_poles_mesh.py; rack-and-pinion base with like poles,
-σ 3.8e7 S/m, 40° arc): c_rot3d coarse 0.00194907, normal 0.00193565, fine 0.00193186
-N·m·s/rad, observed order 3.1, Richardson 0.0019304 (coarse +0.97 %, normal +0.27 %);
+σ 3.8e7 S/m, 40° arc): c_rot3d coarse 0.00194887, normal 0.00193565, fine 0.00193186
+N·m·s/rad, observed order 3.1, Richardson 0.0019303 (coarse +0.96 %, normal +0.27 %);
 coarse is ≤ 1.03 % high on five like designs, hence the stated ±1.5 % of the coarse mesh
 the normal curve uses. Layers alone (normal in-plane) 2/3/5/8: 0.00194142/0.00193565/
 0.00193333/0.00193263. Opposite poles 3-D 0.052294. Curve c_rot (fit 0–100 rad/s): like
@@ -57,9 +57,9 @@ def test_like_curve_starts_on_the_3d_lowrm_c_rot(like_curve, like_coarse3d):
     # same 3-D mesh, same solve: the curve's slope IS the 3-D answer (to round-off)
     assert c.c_rot_low_speed == pytest.approx(like_coarse3d.c_rot3d, rel=1e-9)
     assert c.c_rot_lowrm3d == pytest.approx(like_coarse3d.c_rot3d, rel=1e-9)
-    # and within the stated uncertainty of the Richardson value 0.0019304 (benchmark)
+    # and within the stated uncertainty of the Richardson value 0.0019303 (benchmark)
     assert c.lowrm3d_uncertainty == UNCERTAINTY["coarse"] == 0.015
-    assert c.c_rot_low_speed == pytest.approx(0.0019304, rel=c.lowrm3d_uncertainty)
+    assert c.c_rot_low_speed == pytest.approx(0.0019303, rel=c.lowrm3d_uncertainty)
     # the first sample sits on that slope: the reaction field is tiny at 10 rad/s
     assert c.torque[1] / c.speeds[1] == pytest.approx(c.c_rot_low_speed, rel=0.01)
     assert c.energy_balance_ok and math.isnan(c.scale) and math.isnan(c.field_factor)
@@ -97,7 +97,7 @@ def test_like_pole_mesh_convergence(like, like_coarse3d):
     assert 0 < c / normal - 1 < 0.01
     layers5 = design_lowrm3d(like, mesh="coarse", disc_plane=False, layers=5).c_rot3d
     assert 0 < c / layers5 - 1 < 0.008
-    assert abs(c / 0.0019304 - 1) < UNCERTAINTY["coarse"]
+    assert abs(c / 0.0019303 - 1) < UNCERTAINTY["coarse"]
 
 
 def test_two_like_coils_take_the_3d_slope_too(repo_root):

@@ -153,8 +153,8 @@ def test_like_poles_and_one_sided(rp):
     like = design_lowrm3d(_config(rp, "like"), mesh="coarse")
     one = design_lowrm3d(_config(rp, "one_sided"), mesh="coarse")
     assert like.c_rot_disc_plane == 0.0 and math.isnan(like.ratio)
-    # benchmarks/eddy_like_poles_mesh.py (σ 3.8e7, 40° arc): like coarse 0.00194907,
-    # Richardson 0.0019304; opposite coarse 0.052293: like/opposite coarse 0.0373, ~0.0369
+    # benchmarks/eddy_like_poles_mesh.py (σ 3.8e7, 40° arc): like coarse 0.00194887,
+    # Richardson 0.0019303; opposite coarse 0.052293: like/opposite coarse 0.0373, ~0.0369
     assert 0.0355 < like.c_rot3d / opposite < 0.0385
     # benchmark (fine): one-sided 3-D/disc-plane 1.035: the field falls across the thickness
     assert 1.025 < one.ratio < 1.045

@@ -16,9 +16,9 @@ Mesh. Convergence on the rack-and-pinion base with like poles (σ 3.8e7 S/m,
 :data:`dihw.eddy.lowrm3d.MESH_LEVELS`):
 
 =======  ===========  =======  ======  ==========================
-mesh     c_rot3d      DOFs     time    vs Richardson 0.0019304
+mesh     c_rot3d      DOFs     time    vs Richardson 0.0019303
 =======  ===========  =======  ======  ==========================
-coarse   0.00194907    7 695   1.0 s   +0.97 %
+coarse   0.00194887    7 715   1.1 s   +0.96 %
 normal   0.00193565   20 489   3.4 s   +0.27 %
 fine     0.00193186   63 910    37 s   +0.07 %
 =======  ===========  =======  ======  ==========================
