@@ -19,14 +19,14 @@ Mesh. Convergence on the rack-and-pinion base with like poles (σ 3.8e7 S/m,
 mesh     c_rot3d      DOFs     time    vs Richardson 0.0019303
 =======  ===========  =======  ======  ==========================
 coarse   0.00194887    7 715   1.1 s   +0.96 %
-normal   0.00193565   20 489   3.4 s   +0.27 %
-fine     0.00193186   63 910    37 s   +0.07 %
+normal   0.00193565   20 489   3.4 s   +0.28 %
+fine     0.00193186   63 910    38 s   +0.08 %
 =======  ===========  =======  ======  ==========================
 
 (observed order 3.1). Refined one way at a time the error is shared by both:
 layers 2/3/5/8 at the normal in-plane size give 0.00194142/0.00193565/
 0.00193333/0.00193263 (layers alone move it 0.45 %), in-plane sizes
-coarse/normal/fine at 5 layers 0.00193909/0.00193333/0.00193186 (0.37 %). So
+coarse/normal/fine at 5 layers 0.00193891/0.00193333/0.00193186 (0.37 %). So
 the odd-through-thickness currents are resolved already by 2–3 P2 layers: no
 like-pole-specific refinement is needed. Error of each level against its own
 Richardson value on more like designs:
