@@ -79,6 +79,7 @@ def curve_result(design: EddyDesign, *, max_strut_velocity: float, points: int, 
         "linear_velocity_range": [0.0, linear_max_speed / r],
         "peak_torque": float(curve.peak_torque), "peak_speed": float(curve.peak_speed),
         "peak_found": bool(curve.peak_found), "c_rot_quasi3d": float(curve.c_rot_quasi3d),
+        "c_rot_low_speed": float(curve.c_rot_low_speed), "slope_source": curve.slope_source,
         "field_factor": float(curve.field_factor), "n_dofs": int(curve.n_dofs),
         "mesh": mesh,
         "energy_balance_ok": bool(curve.energy_balance_ok),
@@ -157,8 +158,12 @@ def eddy_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
     s, tq = np.asarray(res["speeds_rad_s"]), np.asarray(res["torque_N_m"])
     first = int(np.argmax(s > 0))
     slope = tq[first] / s[first]
-    q3d = res["c_rot_quasi3d"]
-    consistent = abs(slope / q3d - 1.0) <= 0.05 if q3d > 0 else slope == 0.0
+    # the corrected curve starts on its low-speed model: the disc-plane c_rot, or for like
+    # poles (where the disc plane is blind) the 3-D low-Rm c_rot
+    low = res.get("c_rot_low_speed", res["c_rot_quasi3d"])
+    source = res.get("slope_source", "disc-plane")
+    model = "3-D low-Rm" if source == "lowrm3d" else "quasi-3-D"
+    consistent = abs(slope / low - 1.0) <= 0.05 if low > 0 else slope == 0.0
     res["low_speed_slope"] = float(slope)
     res["damping_error_pct"] = err
     return [
@@ -169,9 +174,9 @@ def eddy_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
         {"name": "linear fit quality", "passed": res["r2"] >= 0.95,
          "detail": f"R² = {res['r2']:.4f} over 0–{e.linear_max_speed:g} rad/s "
                    f"(0–{res['linear_velocity_range'][1]:.3g} m/s at the strut); required ≥ 0.95"},
-        {"name": "FEM curve against the quasi-3-D model", "passed": bool(consistent),
-         "detail": f"T/Ω at {s[first]:.3g} rad/s = {slope:.4g} N·m·s/rad vs the quasi-3-D "
-                   f"low-speed c_rot {q3d:.4g} N·m·s/rad (the corrected curve must start on "
+        {"name": "FEM curve against its low-speed model", "passed": bool(consistent),
+         "detail": f"T/Ω at {s[first]:.3g} rad/s = {slope:.4g} N·m·s/rad vs the {model} "
+                   f"low-speed c_rot {low:.4g} N·m·s/rad (the corrected curve must start on "
                    "it; within 5 %)"},
         {"name": "eddy energy balance", "passed": res["energy_balance_ok"],
          "detail": "FEM torque × speed equals the Joule loss (curve.energy_balance_ok)"},
