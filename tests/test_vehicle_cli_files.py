@@ -11,8 +11,9 @@ import pytest
 
 from dihw.cli import main
 from dihw.errors import DataFileError, InputError
+from dihw.vehicle import load_full_car
 from dihw.vehicle.damper_curve import ForceVelocityTable, read_force_velocity_csv
-from dihw.vehicle.design_file import load_full_car, load_vehicle_design
+from dihw.vehicle.design_file import load_vehicle_design
 
 REAR = "designs/quarter_car_rear.toml"
 
@@ -30,8 +31,9 @@ def test_design_files_hold_the_study_parameters():
     assert (front.m_s[0], front.m_u[0], front.k[0]) == (372.5, 40.5, 17000.0)
     full = load_full_car("designs/full_car.toml")
     assert (full.m_s, full.I_x, full.I_y, full.I_z) == (1380.0, 380.0, 2444.0, 1500.0)
-    assert (full.l_f, full.l_r, full.half_track, full.k_f, full.k_r) == (1.25, 1.51, 0.74,
-                                                                         17000.0, 22000.0)
+    assert (full.l_f, full.l_r, full.half_track) == (1.25, 1.51, 0.74)
+    assert full.half_track_rear is None
+    assert full.k.tolist() == [17000.0, 17000.0, 22000.0, 22000.0]  # FL, FR, RL, RR
     assert 2 * 372.5 + 2 * 317.5 == full.m_s
 
 

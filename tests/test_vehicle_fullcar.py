@@ -103,6 +103,34 @@ def test_load_file_errors(tmp_path):
         load_full_car(bad)
 
 
+def test_one_full_car_loader_for_package_and_module(repo_root):
+    import dihw.vehicle
+    import dihw.vehicle.full_car
+
+    assert dihw.vehicle.load_full_car is dihw.vehicle.full_car.load_full_car
+    car = dihw.vehicle.load_full_car(repo_root / "designs" / "full_car.toml")
+    assert isinstance(car, FullCar)
+    assert car.m_u.tolist() == [40.5, 40.5, 45.4, 45.4]
+    assert not hasattr(dihw.vehicle.design_file, "FullCarParameters")
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    # the stricter rule of the two former readers: a zero spring is rejected, not accepted
+    ("k_f = 17000.0", "k_f = 0", r"car\.toml:full_car\.k_f = 0\.0: must be positive"),
+    ("c_r = 1500.0", "c_r = -1", r"car\.toml:full_car\.c_r = -1\.0: must not be negative"),
+    ("I_y = 2444.0", 'I_y = "2444 kg"', r"full_car\.I_y = '2444 kg'.*inertia"),
+    ("l_f = 1.25", "l_front = 1.25", r"car\.toml:full_car\.l_f = None: is required"),
+    ("l_f = 1.25", "l_f = 1.25\nl_front = 1.25", r"full_car\.l_front = 1\.25: is not a known"),
+])
+def test_bad_full_car_value_is_one_error_naming_the_field(tmp_path, old, new, message):
+    bad = tmp_path / "car.toml"
+    text = (DATA / "full_car_study.toml").read_text()
+    assert old in text
+    bad.write_text(text.replace(old, new))
+    with pytest.raises(InputError, match=message):
+        load_full_car(bad)
+
+
 def test_static_equilibrium_shares_the_weight_by_lever_arms():
     st = STUDY.static_equilibrium()
     wheelbase = STUDY.l_f + STUDY.l_r

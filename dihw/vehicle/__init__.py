@@ -26,11 +26,15 @@ by wheelbase/speed (:class:`~dihw.vehicle.full_car_roads.TrackRoad`); their
 per-wheel arrays put the wheels last, (..., 4), and
 :func:`~dihw.vehicle.full_car_roads.wheels_last` is the one conversion from
 :func:`~dihw.vehicle.roads.wheel_inputs`' (4, ...).
+:func:`load_full_car` (exported here and from ``dihw.vehicle.full_car``) reads
+a design file's ``[full_car]`` table into the
+:class:`~dihw.vehicle.full_car_model.FullCar` those simulators take.
 """
 
 from dihw.vehicle.controllers import CONTROLLERS, make_controller
 from dihw.vehicle.damper_curve import ForceVelocityTable, read_force_velocity_csv
-from dihw.vehicle.design_file import load_full_car, load_vehicle_design
+from dihw.vehicle.design_file import load_vehicle_design
+from dihw.vehicle.full_car_file import load_full_car
 from dihw.vehicle.linear import stationary_rms, step_response, transfer_function
 from dihw.vehicle.metrics import response_metrics, rms, step_metrics
 from dihw.vehicle.parameters import (

@@ -4,7 +4,8 @@
 optional ``[layout]`` (type = "parallel" | "series" | "gear", with k1..b2 or
 k_gr, m_gr, and ``damper_curve`` = a CSV path relative to the file),
 ``[controller]`` (name and its parameters), ``[road]`` and ``[simulation]``.
-``[full_car]`` (read by :func:`load_full_car`) holds the 7/10-DOF parameters.
+``[full_car]`` holds the 7/10-DOF parameters; it is read by
+:func:`dihw.vehicle.full_car.load_full_car` into the simulators' ``FullCar``.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pydantic import ConfigDict, Field
+from pydantic import Field
 
 from dihw.errors import InputError
 from dihw.io.schema import FrozenModel, Quantity, validate
@@ -33,19 +34,16 @@ from dihw.vehicle.roads import (
 )
 
 __all__ = [
-    "FullCarParameters",
     "QuarterCarDesign",
     "VehicleDesign",
     "apply_overrides",
     "build_road",
-    "load_full_car",
     "load_vehicle_design",
 ]
 
 Mass = Quantity("mass")
 Stiffness = Quantity("stiffness")
 Damping = Quantity("damping")
-Length = Quantity("length")
 
 
 class QuarterCarDesign(FrozenModel):
@@ -80,31 +78,6 @@ class SimulationDesign(FrozenModel):
     duration: Quantity("time") = Field(default=5.0, gt=0)
     dt: Quantity("time") = Field(default=1e-3, gt=0)
     speed: Quantity("velocity") = Field(default=20.0, gt=0)
-
-
-class FullCarParameters(FrozenModel):
-    """``[full_car]`` table (7-DOF ride / 10-DOF handling models), SI after parsing."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
-
-    m_s: Mass = Field(gt=0)
-    I_x: Quantity("inertia") = Field(gt=0)
-    I_y: Quantity("inertia") = Field(gt=0)
-    I_z: Quantity("inertia") = Field(gt=0)
-    m_uf: Mass = Field(gt=0)
-    m_ur: Mass = Field(gt=0)
-    k_f: Stiffness = Field(ge=0)
-    k_r: Stiffness = Field(ge=0)
-    c_f: Damping = Field(ge=0)
-    c_r: Damping = Field(ge=0)
-    k_t: Stiffness = Field(gt=0)
-    half_track: Length | None = Field(default=None, gt=0)
-    t_f: Length | None = Field(default=None, gt=0)
-    t_r: Length | None = Field(default=None, gt=0)
-    l_f: Length = Field(gt=0)
-    l_r: Length = Field(gt=0)
-    b_f: Mass = Field(default=0.0, ge=0)
-    b_r: Mass = Field(default=0.0, ge=0)
 
 
 @dataclass(frozen=True)
@@ -211,33 +184,6 @@ def load_vehicle_design(
     controller = dict(data.get("controller", {"name": "passive"}))
     return VehicleDesign(car, controller, dict(data.get("road", {"type": "step"})), sim,
                          os.fspath(path))
-
-
-def load_full_car(path: str | os.PathLike[str]) -> FullCarParameters:
-    """Read the ``[full_car]`` table of a design file into SI values.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        The TOML design file; its ``[full_car]`` values are SI numbers or
-        unit strings ("1200 kg", "2.5 m").
-
-    Returns
-    -------
-    FullCarParameters
-        The validated table, every quantity in SI units (kg, kg·m², N/m,
-        N·s/m, m).
-
-    Raises
-    ------
-    InputError
-        If the file is missing or not TOML, has no ``[full_car]`` table, or a
-        key is unknown, missing or has a bad value or unit.
-    """
-    data = load_toml(path)
-    if "full_car" not in data:
-        raise InputError(f"{os.fspath(path)}:full_car", None, "table is required")
-    return validate(FullCarParameters, data["full_car"], f"{os.fspath(path)}:full_car")
 
 
 _ROAD_KEYS = {

@@ -1,7 +1,13 @@
-"""Reading the full car from a design file's ``[full_car]`` table."""
+"""Reading the full car from a design file's ``[full_car]`` table.
+
+This is the package's one reader and one schema of that table:
+:func:`load_full_car` (exported by both ``dihw.vehicle`` and
+``dihw.vehicle.full_car``) returns the :class:`FullCar` the simulators take.
+"""
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 from dihw.errors import InputError
@@ -67,7 +73,10 @@ def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
     """
     from dihw.io.schema import validate
 
-    model = validate(_full_car_model(), data, where)
+    try:
+        model = validate(_full_car_model(), data)
+    except InputError as exc:  # name it "where.key" like the checks below and FullCar's own
+        raise InputError(f"{where}.{exc.field}", exc.value, exc.reason) from None
     values = model.model_dump()
     for key, value in values.items():
         if value is None:
@@ -85,7 +94,7 @@ def full_car_from_mapping(data: Any, where: str = "full_car") -> FullCar:
     return FullCar.from_axles(**values)
 
 
-def load_full_car(path: Any) -> FullCar:
+def load_full_car(path: str | os.PathLike[str]) -> FullCar:
     """Read the ``[full_car]`` table of a TOML design file into a :class:`FullCar`.
 
     Parameters
@@ -102,11 +111,13 @@ def load_full_car(path: Any) -> FullCar:
     ------
     InputError
         If the file is missing or not TOML, has no ``[full_car]`` table, or a
-        value is bad.
+        key is unknown or missing or a value is bad (see
+        :func:`full_car_from_mapping`); the error names the field, e.g.
+        ``car.toml:full_car.k_f = 0.0: must be positive``.
     """
     from dihw.io.toml_file import load_toml
 
     data = load_toml(path)
     if "full_car" not in data:
-        raise InputError("file", str(path), "has no [full_car] table")
-    return full_car_from_mapping(data["full_car"], where=f"{path}:full_car")
+        raise InputError("file", os.fspath(path), "has no [full_car] table")
+    return full_car_from_mapping(data["full_car"], where=f"{os.fspath(path)}:full_car")
