@@ -43,6 +43,28 @@ def test_step_response_matches_matrix_exponential(rig):
     assert step_response(rig, np.array([-1.0, 60.0]), 0.0185) == pytest.approx([0.0, 0.0185])
 
 
+def test_step_response_at_any_times_matches_matrix_exponential(rig):
+    """Unordered, 2-D and negative times, and a long uniform grid (stepped by one expm)."""
+    from scipy.linalg import expm
+
+    a, b, _ = state_space(rig)
+
+    def exact(t):  # the rig's own absolute-coordinate model, step of 0.0185 m
+        if t <= 0:
+            return 0.0
+        return (np.linalg.solve(a, (expm(a * t) - np.eye(4)) @ b[:, 0]) * 0.0185)[0]
+
+    t = np.random.default_rng(4).uniform(-0.5, 3.0, (4, 5))
+    t[0, 0], t[1, 1] = 0.0, t[2, 3]  # the step instant and a repeated time
+    y = step_response(rig, t, 0.0185)
+    assert y.shape == t.shape
+    assert y == pytest.approx(np.vectorize(exact)(t), rel=1e-10, abs=1e-15)
+    grid = np.linspace(0.0, 40.0, 20001)
+    y = step_response(rig, grid, 0.0185)
+    for i in (1, 777, 5000, 20000):
+        assert y[i] == pytest.approx(exact(grid[i]), rel=1e-10, abs=1e-12 * 0.0185), i
+
+
 def test_metrics_of_an_exact_second_order_step():
     zeta, wn = 0.2, 2 * np.pi
     wd = wn * np.sqrt(1 - zeta**2)

@@ -5,9 +5,12 @@ Model (ground displacement ``z_g`` as input, no inerter on the rig)::
     m_s z_s'' = k (z_u - z_s) + c (z_u' - z_s')
     m_u z_u'' = k_t (z_g - z_u) - k (z_u - z_s) - c (z_u' - z_s')
 
-The step response is evaluated exactly at any times from the eigen-
-decomposition of the state matrix: for a step of height ``u`` from rest,
-``x(t) = V diag((exp(lambda t) - 1) / lambda) V^-1 B u``.
+This is the vehicle package's parallel quarter car with no inerter (b = 0):
+:meth:`QuarterCar.vehicle_car` converts at the boundary, and
+:func:`step_response` is :func:`dihw.vehicle.linear.step_response` (the exact
+linear answer, a matrix exponential) sampled at the rig's times.
+:func:`state_space` keeps the rig's own absolute-coordinate form above, which
+the tests use as the independent check of that answer.
 """
 
 from __future__ import annotations
@@ -23,6 +26,8 @@ from dihw.io.atomic import write_figure
 from dihw.io.schema import FrozenModel, Quantity, validate
 from dihw.io.toml_file import load_toml
 from dihw.rig.readers import check_timestamps, require_points
+from dihw.vehicle import linear
+from dihw.vehicle.parameters import QuarterCar as VehicleQuarterCar
 
 __all__ = [
     "QuarterCar",
@@ -47,6 +52,12 @@ class QuarterCar(FrozenModel):
     k: Quantity("stiffness")
     c: Quantity("damping")
     k_t: Quantity("stiffness")
+
+    def vehicle_car(self) -> VehicleQuarterCar:
+        """The same car as the vehicle package's :class:`~dihw.vehicle.parameters.QuarterCar`
+        (parallel layout, no inerter: b = 0 kg)."""
+        return VehicleQuarterCar(m_s=self.m_s, m_u=self.m_u, k=self.k, c=self.c, k_t=self.k_t,
+                                 b=0.0)
 
 
 def load_quarter_car(path: str | os.PathLike[str], table: str = "quarter_car") -> QuarterCar:
@@ -88,15 +99,20 @@ def step_response(qc: QuarterCar, t: np.ndarray, amplitude: float) -> np.ndarray
     """Exact sprung-mass displacement (m) of ``qc`` at times ``t`` (s) for a ground step
     of height ``amplitude`` (m) at ``t = 0``.
 
-    Times before 0 give 0. Shape of ``t``.
+    Times before 0 give 0; ``t`` may have any shape and order (the result has its
+    shape). The values are :func:`dihw.vehicle.linear.step_response`'s ``z_s``
+    (body displacement from static equilibrium, the rig's z_s) for
+    :meth:`QuarterCar.vehicle_car`.
     """
-    a, b, cmat = state_space(qc)
-    lam, vec = np.linalg.eig(a)
-    coef = np.linalg.solve(vec, b[:, 0]) * amplitude
-    tt = np.maximum(np.asarray(t, dtype=float), 0.0)
-    growth = np.expm1(np.multiply.outer(tt, lam)) / lam
-    x = (growth * coef) @ vec.T
-    return np.real(x @ cmat[0])
+    tt = np.asarray(t, dtype=float)
+    z = np.zeros(tt.shape)
+    after = tt > 0  # at and before the step the body has not moved
+    if np.any(after):
+        # the vehicle answer wants increasing times; a uniform grid there costs one expm
+        times, index = np.unique(tt[after], return_inverse=True)
+        z_s = linear.step_response(qc.vehicle_car(), times, amplitude)["z_s"][:, 0]
+        z[after] = z_s[index.reshape(-1)]
+    return z
 
 
 @dataclass(frozen=True)
