@@ -107,10 +107,12 @@ def test_two_like_coils_take_the_3d_slope_too(repo_root):
     assert c.slope_source == "lowrm3d" and c.lowrm3d_mesh == "coarse"
     ref = design_lowrm3d(two_like, mesh="coarse", disc_plane=False).c_rot3d
     assert c.c_rot_low_speed == pytest.approx(ref, rel=1e-9)
-    # benchmark: coarse 3.18396e-05, Richardson 3.1576e-05 (+0.83 %)
-    assert ref == pytest.approx(3.1576e-05, rel=UNCERTAINTY["coarse"])
-    # the two_opposite coil base's curve c_rot is 3.353e-4: like coils give ~9 % of it
-    assert 0.05 < c.c_rot / 3.353e-4 < 0.10
+    # measured on the coil base: coarse/normal/fine 2.33116e-7 / 2.31917e-7 / 2.31566e-7,
+    # Richardson 2.3142e-7 (coarse +0.73 %)
+    assert ref == pytest.approx(2.3142e-07, rel=UNCERTAINTY["coarse"])
+    # like coils give a small fraction of the two_opposite base (measured 3.6 %)
+    opposite = torque_speed_curve(coil, SPEEDS, mesh="coarse")
+    assert 0.02 < c.c_rot / opposite.c_rot < 0.06
 
 
 def test_bad_inputs(rp, like):

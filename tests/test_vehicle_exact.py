@@ -115,3 +115,24 @@ def test_study_random_road_b6_lower_acceleration():
     drop = 1 - r["rms_acceleration"][1] / r["rms_acceleration"][0]
     assert drop == pytest.approx(0.021, abs=0.002)
     assert r["rms_tyre_load"][0] == pytest.approx(101.6, rel=0.03)
+
+
+def test_step_response_on_jittery_timestamps_is_exact_at_each_time():
+    """Measured times are nearly, not exactly, uniform: each sample must be the exact
+    response at its own time (a reused e^{A dt} would accumulate the 5e-6 relative jitter,
+    which the default allclose tolerance used to let through)."""
+    rng = np.random.default_rng(3)
+    dt = 1e-3
+    t = dt * (np.arange(1, 4001) + rng.uniform(-5e-6, 5e-6, 4000))
+    car = QuarterCar(b=6.0)
+    z = step_response(car, t, 0.1)["z_s"][:, 0]
+    from scipy.linalg import expm
+
+    lin = linear_model(car)
+    for j in (0, 1999, 3999):  # the exact answer, one matrix exponential per time
+        x = expm(lin.a[0] * t[j]) @ (0.1 * lin.b[0])
+        assert z[j] == pytest.approx(x[lin.body] + 0.1, rel=1e-12, abs=1e-14)
+    uniform = np.linspace(0.0, 4.0, 4001)
+    zu = step_response(car, uniform, 0.1)["z_s"][:, 0]  # the fast path, same answer
+    assert zu[-1] == pytest.approx((expm(lin.a[0] * 4.0) @ (0.1 * lin.b[0]))[lin.body] + 0.1,
+                                   rel=1e-9, abs=1e-13)

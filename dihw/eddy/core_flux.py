@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -118,8 +119,9 @@ def core_flux_density(problem, a: np.ndarray, speed: float, regions, saturation:
                     float(flywheel_speed), tuple(rows))
 
 
-def merge_core_flux(items) -> CoreFlux | None:
-    """The worst case of several :class:`CoreFlux` (one per speed); None for none."""
+def merge_core_flux(items: Iterable[CoreFlux | None]) -> CoreFlux | None:
+    """The worst case of the :class:`CoreFlux` records ``items`` (one per speed or batch of
+    speeds; None entries, e.g. designs without cores, are skipped); None for none."""
     items = [c for c in items if c is not None]
     if not items:
         return None

@@ -107,7 +107,7 @@ class LikePoleSlope:
 
 
 def has_like_poles(design: EddyDesign) -> bool:
-    """True when the magnets are ``"like"`` or the coils ``"two_like"``."""
+    """True when ``design``'s magnets are ``"like"`` or its coils ``"two_like"``."""
     return (getattr(design.magnets, "configuration", None) == "like"
             or getattr(design.coils, "configuration", None) == "two_like")
 

@@ -387,7 +387,10 @@ def step_response(car: QuarterCar, t: Any, height: float = 0.1) -> dict[str, np.
     for i in range(n):
         x0 = height * lin.b[i]
         dts = np.diff(np.concatenate([[0.0], t]))
-        uniform = np.allclose(dts[1:], dts[1]) if t.size > 2 else False
+        # the propagator e^{A dt} is reused only on truly uniform grids: measured (jittery)
+        # timestamps within the default allclose tolerance would accumulate the jitter
+        uniform = (np.allclose(dts[1:], dts[1], rtol=1e-9, atol=0.0)
+                   if t.size > 2 else False)
         if uniform:
             step = expm(lin.a[i] * dts[1])
             cur = expm(lin.a[i] * t[0]) @ x0
