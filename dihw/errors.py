@@ -42,6 +42,11 @@ class InputError(DihwError, ValueError):
         self.reason = reason
         super().__init__(f"{field} = {value!r}: {reason}")
 
+    def __reduce__(self):
+        # pickled across worker processes (pools, Dask): rebuild from the three fields,
+        # not from the formatted message the base class would pass back
+        return (InputError, (self.field, self.value, self.reason))
+
 
 class DataFileError(InputError):
     """A data file (CSV, log, mesh) is malformed; names the file and, if known, the row."""
@@ -52,7 +57,11 @@ class DataFileError(InputError):
         where = f"{path}" + (f", row {row}" if row is not None else "")
         self.path = path
         self.row = row
+        self._file_field = field
         super().__init__(f"{where}: {field}", value, reason)
+
+    def __reduce__(self):
+        return (DataFileError, (self.path, self._file_field, self.value, self.reason, self.row))
 
 
 class SolverError(DihwError, RuntimeError):

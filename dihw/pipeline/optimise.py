@@ -153,14 +153,20 @@ def evaluate_candidate(design: dict[str, Any], targets: dict[str, Any]) -> dict[
     pipeline's stage 2: a few seconds). Returns ``ok`` False with ``reason`` when the
     design schema rejects it.
     """
-    from dihw.eddy.damping import design_damping
-    from dihw.eddy.design import build_disc, build_transmission, parse_design
-    from dihw.eddy.layout import build_layout
+    from dihw.eddy.design import parse_design
 
     try:
         d = parse_design(design, where="candidate")
-    except InputError as exc:
+        return _evaluate_design(d, targets)
+    except InputError as exc:  # a design the models reject is infeasible, not a crash
         return {"ok": False, "reason": str(exc)}
+
+
+def _evaluate_design(d, targets: dict[str, Any]) -> dict[str, Any]:
+    from dihw.eddy.damping import design_damping
+    from dihw.eddy.design import build_disc, build_transmission
+    from dihw.eddy.layout import build_layout
+
     disc = build_disc(d.flywheel)
     tr = build_transmission(d.transmission)
     if targets.get("model", "quasi3d") == "fem":
