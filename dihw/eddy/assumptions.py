@@ -25,7 +25,6 @@ MODEL_ASSUMPTIONS = (
     "coil cores are isolated rods (spheroid demagnetising factor), linear up to the "
     "saturation flux density, then capped; winding thickness and core eddy currents ignored",
     "back iron and pole pieces are infinite planes of their permeability (first image only)",
-    "disc conductivity at 20 °C from dihw/data/materials.toml",
 )
 
 
@@ -42,7 +41,9 @@ def list_assumptions(design: EddyDesign) -> list[str]:
         One sentence each; the design-specific ones first.
     """
     layout = build_layout(design, fields=False)  # dimensions and notes only
-    out: list[str] = []
+    disc = d.build_disc(design.flywheel).material
+    out: list[str] = [f"disc conductivity {disc.conductivity:.4g} S/m at 20 °C, uniform "
+                      f"('{disc.name}': {disc.description}; dihw/data/materials.toml)"]
     m = design.magnets
     if m is not None:
         res = layout.resolved["magnets"]
