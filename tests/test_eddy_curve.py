@@ -149,3 +149,16 @@ def test_bad_input(base):
         torque_speed_curve(base, speeds=[0, -10, 20])
     with pytest.raises(InputError, match="speeds"):
         torque_speed_curve(base, speeds=[200, 300, 400])
+
+
+def test_breaks_equal_up_to_round_off_leave_no_sliver_elements():
+    """A segment edge computed as 3·L/3 sits 1.6e-13 m from the period L (found by the
+    optimiser: 82 degenerate elements); such breaks merge, both ends stay exact."""
+    from dihw.eddy.section_mesh import GradedSpacing, graded_grid
+
+    length = 0.3545512086781634
+    g = graded_grid([0.0, length, length - 1.6298e-13, 0.1, 0.1 + 1e-14, 0.2],
+                    GradedSpacing(h_min=1e-3, h_max=5e-3), period=length)
+    assert g[0] == 0.0 and g[-1] == length
+    assert np.diff(g).min() > 1e-4  # the spacing's own scale, no sliver
+    assert np.any(np.abs(g - 0.1) < 1e-12) and np.any(np.abs(g - 0.2) < 1e-12)

@@ -51,7 +51,15 @@ def graded_grid(breaks: Sequence[float], spacing: GradedSpacing,
     With ``period`` the distance to a break is measured periodically (the breaks
     then lie in [0, period] and the grid spans it).
     """
-    b = np.unique(np.round(np.asarray(breaks, dtype=float), 15))
+    b = np.unique(np.asarray(breaks, dtype=float))
+    # breaks that coincide up to round-off (a segment edge computed as 3·L/3 next to the
+    # period L) would leave a sliver interval and degenerate elements: merge them, keeping
+    # both ends of the range exact
+    tol = 1e-9 * max(float(b[-1] - b[0]), 1e-300)
+    keep = np.concatenate([[True], np.diff(b) > tol])
+    end = b[-1]
+    b = b[keep]
+    b[-1] = end
     ref = b if period is None else np.concatenate([b - period, b, b + period])
     pts = [b[:1]]
     for a, c in itertools.pairwise(b):
