@@ -86,7 +86,9 @@ def test_chosen_project_round_trips(optimised):
     p = load_project(res.project_file)
     assert p.design.flywheel.d_o == pytest.approx(res.chosen["d_o"], rel=1e-15)
     assert p.design.magnets.segments == res.chosen["segments"]
-    again = evaluate_candidate(p.design.model_dump(mode="json"), TARGETS)
+    # the loop's default model is the FEM curve's fit
+    again = evaluate_candidate(p.design.model_dump(mode="json"),
+                               TARGETS | {"model": "fem", "fit_max": 100.0})
     assert again["c_trans"] == pytest.approx(res.chosen["c_trans"], rel=1e-12)
 
 

@@ -30,9 +30,11 @@ def run_command(project: str, out_dir: str) -> None:
 @click.option("--workers", type=click.IntRange(1), default=None,
               help="Local worker processes (default: CPU count, at most 4).")
 @click.option("--scheduler", default=None, help="Dask distributed scheduler address.")
-@click.option("--model", type=click.Choice(["quasi3d", "fem"]), default="quasi3d",
+@click.option("--model", type=click.Choice(["quasi3d", "fem"]), default="fem",
               show_default=True,
-              help="Damping in the loop: quasi-3-D low-speed c (cheap) or the FEM curve's fit.")
+              help="Damping in the loop: the FEM curve's fit over the fit range (what the "
+                   "chosen design's report checks) or the quasi-3-D low-speed c (cheaper, "
+                   "but above the fit where the curve bends inside the range).")
 @click.option("--no-run", is_flag=True, help="Do not run the chosen design through dihw run.")
 def optimise_command(project: str, out_dir: str, pop_size: int | None, generations: int | None,
                      seed: int | None, workers: int | None, scheduler: str | None,

@@ -123,7 +123,7 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
                  pop_size: int | None = None, generations: int | None = None,
                  seed: int | None = None, workers: int | None = None,
                  scheduler: str | None = None, run_chosen: bool = True,
-                 model: str = "quasi3d",
+                 model: str = "fem",
                  log: Callable[[str], None] | None = print) -> OptimiseResult:
     """Optimise a project's flywheel and magnets together, then run the chosen design.
 
@@ -141,8 +141,12 @@ def run_optimise(project: Project | str | os.PathLike[str], out_dir: str | os.Pa
         Dask distributed scheduler address for the evaluations.
     run_chosen : bool
         Run the chosen design through :func:`~dihw.pipeline.run.run_project`.
-    model : {"quasi3d", "fem"}
-        Damping model inside the loop (see :func:`~dihw.pipeline.optimise.evaluate_candidate`).
+    model : {"fem", "quasi3d"}
+        Damping model inside the loop (see :func:`~dihw.pipeline.optimise.evaluate_candidate`):
+        "fem" (default) fits the FEM curve over the project's fit range, as the chosen
+        design's report does; "quasi3d" is the low-speed slope, about 20 % cheaper but above
+        that fit by the curve's bend inside the range (19 % for a 1500 N·s/m design on the
+        AEDT-aluminium disc).
     log : callable, optional
         Receives progress lines.
     """
