@@ -93,6 +93,12 @@ def list_assumptions(design: EddyDesign) -> list[str]:
                 out.append(f"coils.{key} defaulted to {text}")
         out.append(f"coil equivalent remanence {res['equivalent_remanence_T']:.4g} T from "
                    f"{design.ampere_turns:g} A-turns on a {_mm(c.core_length)} '{c.core}' core")
+        if c.placement == "across":
+            out.append("the core facing the magnet is, for the magnet's field, a first image in "
+                       "its face plane with the rod's apparent permeability (image factor "
+                       f"{res['facing_core_image_factor']:.3g}); the 2-D section's core is "
+                       "radially infinite, less demagnetised, and gains more: the real gain "
+                       "lies between the two")
         if c.placement == "beside":
             offset = math.degrees(res["beside_offset_rad"])
             out.append(f"coils beside the magnets: offset {offset:.4g}° (winding to magnet 1 mm)")

@@ -24,6 +24,7 @@ from dihw.eddy.footprint import Footprint, RingFootprint
 
 __all__ = [
     "ChargedFace",
+    "apparent_permeability",
     "coil_equivalent_remanence",
     "demagnetising_factor",
     "footprint_mean_bz",
@@ -168,6 +169,19 @@ def demagnetising_factor(aspect: float) -> float:
     return (1.0 - m / s * math.acos(m)) / (1.0 - m * m)
 
 
+def apparent_permeability(relative_permeability: float, core_length: float,
+                          core_area: float) -> float:
+    """Apparent permeability μ_r / (1 + N_d (μ_r − 1)) of a rod core (dimensionless).
+
+    ``relative_permeability`` μ_r of the material; ``core_length`` (m) and ``core_area``
+    (m²) give the equivalent spheroid (diameter 2√(A/π)) whose
+    :func:`demagnetising_factor` N_d is used.
+    """
+    diameter = 2.0 * math.sqrt(core_area / math.pi)
+    nd = demagnetising_factor(core_length / diameter)
+    return relative_permeability / (1.0 + nd * (relative_permeability - 1.0))
+
+
 def coil_equivalent_remanence(ampere_turns: float, core_length: float, core_area: float,
                               relative_permeability: float,
                               saturation: float) -> tuple[float, bool]:
@@ -190,9 +204,7 @@ def coil_equivalent_remanence(ampere_turns: float, core_length: float, core_area
     μ_app = μ_r / (1 + N_d (μ_r − 1)) (N_d from :func:`demagnetising_factor` of the
     equivalent spheroid, diameter 2√(A/π)); |B_eq| is capped at ``saturation``.
     """
-    diameter = 2.0 * math.sqrt(core_area / math.pi)
-    nd = demagnetising_factor(core_length / diameter)
-    mu_app = relative_permeability / (1.0 + nd * (relative_permeability - 1.0))
+    mu_app = apparent_permeability(relative_permeability, core_length, core_area)
     b = MU0 * mu_app * ampere_turns / core_length
     if abs(b) > saturation:
         return math.copysign(saturation, b), True

@@ -14,7 +14,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dihw.eddy import design as d
-from dihw.eddy.field import ChargedFace, coil_equivalent_remanence, pole_faces
+from dihw.eddy.field import (
+    ChargedFace,
+    _image,
+    apparent_permeability,
+    coil_equivalent_remanence,
+    pole_faces,
+)
 from dihw.eddy.field_grid import grid_field
 from dihw.eddy.footprint import (
     CircleFootprint,
@@ -177,9 +183,12 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
             mu = m.back_iron.relative_permeability
             k = (mu - 1.0) / (mu + 1.0)
         gaps = {"lower": m.gap, "upper": m.gap if m.gap_upper is None else m.gap_upper}
+        magnet_faces: list[ChargedFace] = []
         for fp in magnet_fps:
             for side, pol in _SIDES[m.configuration]:
-                faces += pole_faces(fp, side, pol, br, m.height, gaps[side], t, back_iron_k=k)
+                pf = pole_faces(fp, side, pol, br, m.height, gaps[side], t, back_iron_k=k)
+                faces += pf
+                magnet_faces += pf[:2]  # the two charged ends, not their images
                 by_side[side].append(fp)
             regions.append((fp, "magnet"))
         resolved["magnets"]["remanence_T"] = br
@@ -194,6 +203,15 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
                                  "'one_sided')")
             coil_fps, sides = magnet_fps, (("upper", 1),)
             resolved["coils"] = {"footprint": "the magnets' footprint, across the disc"}
+            # the core facing the magnet is a pole piece for the magnet's own field too (it
+            # draws flux through the disc even at 0 A): first image in its face plane, with
+            # the short rod's apparent permeability (as for its own ampere-turns), not the
+            # bulk μ_r an infinite iron plane would have
+            mu = apparent_permeability(core.relative_permeability, c.core_length,
+                                       magnet_fps[0].area)
+            plane = 0.5 * t + c.gap
+            faces += [_image(f, plane, (mu - 1.0) / (mu + 1.0)) for f in magnet_faces]
+            resolved["coils"]["facing_core_image_factor"] = (mu - 1.0) / (mu + 1.0)
         else:
             shape, dims = resolve_footprint(c.footprint, disc, "coils", resolved)
             offset = 0.0
