@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import shutil
 
 import pytest
@@ -80,6 +81,15 @@ def test_curve_command_json_files_and_target(capsys, tmp_path, repo_root):
     gap = next(s for s in t["sensitivities"] if s["parameter"] == "magnets.gap")
     assert gap["elasticity"] < 0  # a wider gap lowers the damping
     assert t["strongest_parameter"] in names and t["strongest_parameter"] != "transmission.ratio"
+    # a power-law value the disc cannot hold is flagged, not offered as a design: the span
+    # for 1500 N·s/m is far beyond 360° and r_inner would sit inside the bore
+    by = {s["parameter"]: s for s in t["sensitivities"]}
+    span = by["magnets.footprint.span"]
+    assert span["value_for_target"] > 2 * math.pi
+    assert not span["reachable"] and "not a valid design" in span["note"]
+    assert by["magnets.footprint.r_inner"]["reachable"] is False
+    ratio = by["transmission.ratio"]
+    assert ratio["reachable"] and ratio["note"] == ""  # 1.8x the pinion ratio: fine
     for name in ("torque_speed.csv", "torque_speed.png", "strut_force_velocity.csv",
                  "summary.json"):
         assert (out / name).stat().st_size > 100
@@ -87,6 +97,7 @@ def test_curve_command_json_files_and_target(capsys, tmp_path, repo_root):
                  "--speeds", "0:400:21"]) == 0
     text = capsys.readouterr().out
     assert "c_trans = r² c_rot" in text and "strongest damper parameter" in text
+    assert "(not reachable)  [not a valid design" in text
 
 
 def test_curve_command_bad_speeds(capsys, tmp_path, repo_root):

@@ -166,8 +166,11 @@ def curve(design: str, out_dir: str, speeds: str | None, mesh: str, target_dampi
     click.echo("sensitivity of c_trans (quasi-3-D, ~10 % steps), strongest first:")
     for s in target.sensitivities:
         reach = "-" if s.value_for_target is None else f"{s.value_for_target:.4g}"
+        if s.value_for_target is not None and not s.reachable:
+            reach += " (not reachable)"
         click.echo(f"  {s.parameter:28s} value {s.value:<10.4g} d ln c / d ln p "
-                   f"{s.elasticity:+.3g}   value for target (power law) {reach}")
+                   f"{s.elasticity:+.3g}   value for target (power law) {reach}"
+                   + (f"  [{s.note}]" if s.note else ""))
     click.echo(f"strongest damper parameter: {target.strongest}")
     click.echo(f"wrote {out_dir}/torque_speed.csv, torque_speed.png, strut_force_velocity.csv, "
                "summary.json")

@@ -37,6 +37,11 @@ class Sensitivity:
     value_for_target : float or None
         Value that would meet the target if c_trans ∝ p^elasticity held that far
         (None when the elasticity is 0); an indication, not a design.
+    reachable : bool
+        Whether a design with ``value_for_target`` is valid at all (a span beyond the
+        disc, an inner radius inside the bore, overlapping segments are not).
+    note : str
+        Why it is not reachable, or how far the power law was stretched ("" if neither).
     """
 
     parameter: str
@@ -45,6 +50,8 @@ class Sensitivity:
     elasticity: float
     derivative: float
     value_for_target: float | None
+    reachable: bool = True
+    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -118,6 +125,23 @@ def _candidates(design: EddyDesign, data: dict) -> list[tuple[str, float, float]
     return out
 
 
+def _check_reach(data: dict, param: str, value: float, reach: float | None) -> tuple[bool, str]:
+    """Is the power-law value a valid design, and how far beyond the step does it lie?"""
+    if reach is None:
+        return False, "the parameter does not move c_trans"
+    new = math.ceil(reach - 1e-9) if param.endswith("segments") else reach
+    if param.endswith("segments") and new > 10_000:
+        return False, "needs more segments than fit on any disc"
+    try:
+        parse_design(_set(data, param, new))
+    except InputError as exc:
+        return False, f"not a valid design: {exc.reason}"
+    factor = reach / value if value else math.inf
+    if not 0.5 <= factor <= 2.0:
+        return True, f"{factor:.3g} x the present value: far beyond the ~10 % step"
+    return True, ""
+
+
 def target_report(design: EddyDesign, c_trans: float, target: float = 1500.0) -> TargetReport:
     """Gap between ``c_trans`` (N·s/m, e.g. from the curve) and ``target`` (N·s/m).
 
@@ -164,7 +188,9 @@ def target_report(design: EddyDesign, c_trans: float, target: float = 1500.0) ->
         # power law through the two points: c ∝ p^elasticity
         reach = (value * (target / c_trans) ** (1.0 / elasticity)
                  if math.isfinite(elasticity) and elasticity != 0 and c_trans > 0 else None)
-        sens.append(Sensitivity(param, float(value), dp, elasticity, deriv, reach))
+        reachable, note = _check_reach(data, param, value, reach)
+        sens.append(Sensitivity(param, float(value), dp, elasticity, deriv, reach,
+                                reachable, note))
     sens.append(Sensitivity("transmission.ratio", r, 0.0, 2.0, 2.0 * c_trans / r,
                             r * math.sqrt(target / c_trans) if c_trans > 0 else None))
     sens.sort(key=lambda s: -abs(s.elasticity) if math.isfinite(s.elasticity) else 0.0)
