@@ -35,7 +35,7 @@ Richardson value on more like designs:
 design (like)                  coarse    normal    fine      order
 =============================  ========  ========  ========  =====
 ball-screw base                +0.91 %   +0.35 %   +0.14 %   2.3
-coil base, two_like coils      +0.83 %   +0.26 %   +0.08 %   2.9
+coil base, two_like coils      +0.73 %   +0.21 %   +0.06 %   3.0
 rack-and-pinion, 10 mm disc    +1.03 %   +0.29 %   +0.08 %   3.1
 rack-and-pinion, Ø20 circle    +0.92 %   +0.26 %   +0.07 %   3.1
 =============================  ========  ========  ========  =====
