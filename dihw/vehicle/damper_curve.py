@@ -57,16 +57,28 @@ class ForceVelocityTable:
             f = np.concatenate([-f[pos][::-1], [0.0], f[pos]])
         object.__setattr__(self, "velocity", v)
         object.__setattr__(self, "force", f)
+        # the end segments carried out to 10 spans beyond the table, so one np.interp also
+        # extrapolates linearly there (not further: np.interp may evaluate a segment from
+        # its far end, which costs round-off of the far force)
+        reach = 10.0 * (v[-1] - v[0])
+        lo_slope = (f[1] - f[0]) / (v[1] - v[0])
+        hi_slope = (f[-1] - f[-2]) / (v[-1] - v[-2])
+        ends = (v[0] - reach, v[-1] + reach, lo_slope, hi_slope)
+        object.__setattr__(self, "_ends", ends)
+        object.__setattr__(self, "_v_ext", np.concatenate([[ends[0]], v, [ends[1]]]))
+        object.__setattr__(self, "_f_ext", np.concatenate(
+            [[f[0] - lo_slope * reach], f, [f[-1] + hi_slope * reach]]))
 
     def __call__(self, velocity: np.ndarray) -> np.ndarray:
         """Damper force, N, at strut velocity ``velocity`` (m/s); linear beyond the table ends."""
-        v, f = self.velocity, self.force
         x = np.asarray(velocity, dtype=float)
-        out = np.interp(x, v, f)
-        lo_slope = (f[1] - f[0]) / (v[1] - v[0])
-        hi_slope = (f[-1] - f[-2]) / (v[-1] - v[-2])
-        out = np.where(x < v[0], f[0] + lo_slope * (x - v[0]), out)
-        return np.where(x > v[-1], f[-1] + hi_slope * (x - v[-1]), out)
+        out = np.interp(x, self._v_ext, self._f_ext)
+        v_lo, v_hi, lo_slope, hi_slope = self._ends
+        if x.size and not (v_lo <= np.min(x) and np.max(x) <= v_hi):  # rare: far outside
+            v, f = self.velocity, self.force
+            out = np.where(x < v[0], f[0] + lo_slope * (x - v[0]), out)
+            out = np.where(x > v[-1], f[-1] + hi_slope * (x - v[-1]), out)
+        return out
 
     @property
     def linearised_damping(self) -> float:

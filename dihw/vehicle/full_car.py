@@ -12,6 +12,9 @@ The model lives in small modules; this one gathers their public names:
   last axis;
 * :mod:`dihw.vehicle.full_car_control`: quarter-car control laws on each
   corner (:func:`corner_controller`);
+* :mod:`dihw.vehicle.full_car_curves`: table (non-linear) dampers at the
+  corners (:func:`corner_curves`, :class:`CornerCurves`), added to c by
+  ``simulate_full_car(..., damper_curve=...)``;
 * :mod:`dihw.vehicle.full_car_linear`: exact linear answers
   (:func:`state_space`, :class:`LinearFullCar`).
 
@@ -21,6 +24,7 @@ Dormand–Prince step, ``dp5_step(rhs(stage, x), x, h)``.
 
 from dihw.vehicle.dp5 import dp5_step
 from dihw.vehicle.full_car_control import CornerControl, corner_controller, corner_quarter_cars
+from dihw.vehicle.full_car_curves import CornerCurves, corner_curves
 from dihw.vehicle.full_car_file import full_car_from_mapping, load_full_car
 from dihw.vehicle.full_car_linear import LinearFullCar, state_space
 from dihw.vehicle.full_car_model import CORNERS, GRAVITY, FullCar, corner_geometry
@@ -32,12 +36,14 @@ __all__ = [
     "GRAVITY",
     "Controller",
     "CornerControl",
+    "CornerCurves",
     "CornerState",
     "FullCar",
     "FullCarResult",
     "LinearFullCar",
     "TrackRoad",
     "corner_controller",
+    "corner_curves",
     "corner_geometry",
     "corner_quarter_cars",
     "dp5_step",

@@ -8,6 +8,12 @@ acceleration-based law would otherwise be an algebraic loop, the relative
 acceleration it sees is the one recorded at the previous output sample
 (zero at t = 0). :func:`~dihw.vehicle.full_car_control.corner_controller`
 makes such a hook from any quarter-car law of :mod:`dihw.vehicle.controllers`.
+
+A table (non-linear) damper at any corner, ``damper_curve=`` (see
+:mod:`dihw.vehicle.full_car_curves`), adds its force F(δ̇) to the linear
+damper c there (c from the car, ``c=`` or the controller): "parallel" means
+c plus the curve, a curve alone means c = 0 at that corner. It is evaluated
+at every solver stage, like the road.
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ import numpy as np
 
 from dihw.errors import InputError
 from dihw.vehicle.dp5 import DP5_C, dp5_step
+from dihw.vehicle.full_car_curves import corner_curves
 from dihw.vehicle.full_car_model import CORNERS, FullCar, _check
 from dihw.vehicle.full_car_roads import TrackRoad, road_function
 
@@ -157,7 +164,8 @@ def _batch_size(*arrays: Any) -> int:
 
 def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt: float = 1e-3,
                       *, controller: Controller | None = None, c: Any = None, b: Any = None,
-                      x0: Any = None, method: str = "dp5", rtol: float = 1e-8) -> FullCarResult:
+                      x0: Any = None, method: str = "dp5", rtol: float = 1e-8,
+                      damper_curve: Any = None) -> FullCarResult:
     """Simulate the 7-DOF ride model with fixed-step Dormand–Prince 5.
 
     Parameters
@@ -184,6 +192,12 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         only: a per-step controller needs the fixed step), sampled at ``dt``.
     rtol : float
         Relative tolerance of the adaptive method (absolute: 1e-6 of it, SI).
+    damper_curve : optional
+        Table dampers added to c: one curve for every corner and batch member,
+        four (FL, FR, RL, RR; None for none) or (n_batch, 4) of them. A curve
+        is a :class:`~dihw.vehicle.damper_curve.ForceVelocityTable`, a pair
+        (velocity m/s, force N) or a callable F(v) (N at strut velocity
+        δ̇ = ż_u − ż_s, m/s, positive in compression, as on the quarter car).
 
     Returns
     -------
@@ -207,7 +221,13 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     else:
         stage_z = None
         samples = np.stack([zg(j * dt) for j in range(n)])  # (n, 1 or n_batch, 4)
+    curves = corner_curves(damper_curve)
     n_batch = _batch_size(c_des, b_des, x0, samples[0] if samples.shape[1] > 1 else None)
+    if curves is not None and curves.n_batch > 1:
+        n_batch = _batch_size(c_des, b_des, x0, np.zeros((curves.n_batch, 4)),
+                              samples[0] if samples.shape[1] > 1 else None)
+    if curves is not None:
+        curves = curves.expanded(n_batch)
     x = np.zeros((n_batch, 14)) if x0 is None else np.broadcast_to(
         _check("x0", x0, positive=None), (n_batch, 14)).copy()
 
@@ -221,7 +241,7 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
     s_t = s_map.T
 
     def operator(bb: np.ndarray) -> np.ndarray:
-        """M⁻¹ [−K | E K_t | −Sᵀ], (n_batch, 7, 15): acts on (q, z_g, c ⊙ S q̇)."""
+        """M⁻¹ [−K | E K_t | −Sᵀ], (n_batch, 7, 15): acts on (q, z_g, strut forces)."""
         minv = np.linalg.inv(car.mass_matrix(bb))
         return np.concatenate([-minv @ kmat, minv @ emat, -minv @ s_t], axis=2)
 
@@ -229,8 +249,9 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
 
     def rhs_at(z: np.ndarray, xs: np.ndarray) -> np.ndarray:
         q, qd = xs[:, :7], xs[:, 7:]
-        stacked = np.concatenate([q, np.broadcast_to(z, (n_batch, 4)), c_now * (qd @ s_t)],
-                                 axis=1)
+        v_strut = qd @ s_t
+        damper = c_now * v_strut if curves is None else c_now * v_strut + curves.force(v_strut)
+        stacked = np.concatenate([q, np.broadcast_to(z, (n_batch, 4)), damper], axis=1)
         return np.concatenate([qd, np.einsum("bij,bj->bi", op, stacked)], axis=1)
 
     def stage_road(j: int, i: int) -> np.ndarray:
@@ -243,7 +264,7 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
             raise InputError("method", method, "a per-step controller needs method='dp5'")
         return _run_adaptive(car, lambda t, xs: rhs_at(zg(t), xs), c_now, b_now, x, zg, n, dt,
                              rtol)
-    if controller is None and not callable(road):
+    if controller is None and curves is None and not callable(road):
         return _run_linear_map(car, op, c_now, b_now, x, samples, stage_z, dt)
 
     # time-major buffers: each sample is one contiguous write
