@@ -54,8 +54,13 @@ class CornerCurves:
 
         Struts without a table damper get 0; the force has the sign of a damper
         force resisting compression (positive for δ̇ > 0, dissipative tables).
+        A one-member layout applies to every row.
         """
         v = np.asarray(strut_velocity, dtype=float)
+        if v.ndim != 2 or v.shape[1] != 4:
+            raise InputError("strut_velocity", v.shape, "expected shape (n_batch, 4)")
+        if v.shape[0] != self.n_batch:
+            return self.expanded(v.shape[0]).force(v)
         flat = v.reshape(-1)
         if len(self.groups) == 1 and self.groups[0][1].size == flat.size:  # every strut
             return np.asarray(self.groups[0][0](flat), dtype=float).reshape(v.shape)
