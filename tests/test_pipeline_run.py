@@ -96,17 +96,60 @@ def test_vehicle_reference_reproduces_the_study_and_lyapunov(example):
 
 
 def test_full_car_runs_the_device_at_every_corner(example):
-    rows = {(r["road"], r["variant"]): r for r in example["result"].results["vehicle"]["full_car"]}
-    assert set(rows) == {(a, b) for a in ("step", "random") for b in ("reference", "linear")}
-    for v in ("reference", "linear"):
+    veh = example["result"].results["vehicle"]
+    rows = {(r["road"], r["variant"]): r for r in veh["full_car"]}
+    variants = ("reference", "linear", "nonlinear")
+    assert set(rows) == {(a, b) for a in ("step", "random") for b in variants}
+    for v in variants:
         step = rows[("step", v)]
-        # the same step under both tracks excites no roll (symmetric car): exact zero up to
-        # round-off, against a heave acceleration of order 1 m/s²
+        # the same step under both tracks excites no roll (symmetric car, the same curve at
+        # every corner): exact zero up to round-off, against a heave acceleration of order 1 m/s²
         assert step["rms_roll_acceleration"] < 1e-9 * step["rms_heave_acceleration"]
         assert rows[("random", v)]["rms_roll_acceleration"] > 0.01
     # the inerter's extra damping lowers the deflection on both roads, as on the quarter car
-    assert rows[("step", "linear")]["change_rms_deflection_pct"] < 0
-    assert rows[("random", "linear")]["change_rms_deflection_pct"] < 0
+    for v in ("linear", "nonlinear"):
+        assert rows[("step", v)]["change_rms_deflection_pct"] < 0
+        assert rows[("random", v)]["change_rms_deflection_pct"] < 0
+
+
+def test_full_car_real_curve_against_the_linearised_device(example):
+    """The eddy curve at every corner: near the linearised device on the ISO road, where the
+    strut speeds stay low in the curve's near-linear part, and clearly not on the step, where
+    they pass the fit range and the curve's peak (the force saturates below c_trans v)."""
+    res = example["result"].results
+    veh, eddy = res["vehicle"], res["eddy"]
+    rows = {(r["road"], r["variant"]): r for r in veh["full_car"]}
+    qc = {(r["road"], r["variant"]): r for r in veh["rows"]}
+    keys = ("rms_heave_acceleration", "rms_pitch_acceleration", "rms_roll_acceleration",
+            "rms_tyre_load", "rms_deflection")
+
+    def ratio(road, key):
+        return rows[(road, "nonlinear")][key] / rows[(road, "linear")][key]
+
+    v_lin = eddy["linear_velocity_range"][1]  # 1 m/s: the 100 rad/s fit range
+    v_peak = eddy["velocity_m_s"][int(np.argmax(eddy["force_N"]))]  # 2.33 m/s
+    # ISO road: strut speeds below 0.2 m/s (measured 0.18), where the curve's slope is
+    # 519 N·s/m against the fit's 461: every RMS within 1.5 % of the linear one (measured
+    # +0.8 heave, +1.3 pitch, +1.5 roll, -0.4 tyre, -1.4 % deflection); bound 3 %
+    assert rows[("random", "nonlinear")]["max_strut_speed"] < 0.25 * v_lin
+    for key in keys:
+        assert abs(ratio("random", key) - 1) < 0.03, key
+    # the steeper slope at low speed is more damping: less deflection than the fit's c
+    assert ratio("random", "rms_deflection") < 1
+    # step: strut speeds to 4.1 m/s, past the curve's peak, where the eddy force is below a third
+    # of c_trans v: the body acceleration RMS drops by 6.0 % and the tyre load rises 2.0 %
+    # (measured) against the linearised device
+    assert rows[("step", "nonlinear")]["max_strut_speed"] > max(v_peak, 3 * v_lin)
+    assert ratio("step", "rms_heave_acceleration") < 0.97
+    assert ratio("step", "rms_tyre_load") > 1.01
+    # the same changes as on the (rear) quarter car, within 1 % (measured: 0.6 % heave vs
+    # body acceleration on the step, the rest below 0.3 %)
+    for road in ("step", "random"):
+        for fc_key, qc_key in (("rms_heave_acceleration", "rms_acceleration"),
+                               ("rms_tyre_load", "rms_tyre_load"),
+                               ("rms_deflection", "rms_deflection")):
+            qc_ratio = qc[(road, "nonlinear")][qc_key] / qc[(road, "linear")][qc_key]
+            assert ratio(road, fc_key) == pytest.approx(qc_ratio, abs=0.01), (road, fc_key)
 
 
 def test_report_has_every_section_with_real_numbers(example):

@@ -152,8 +152,9 @@ def _vehicle(res: dict[str, Any], project: Project, out: Path, n: int) -> Sectio
             tuple((r["road"], r["variant"], *(r[k] for k in keys),
                    r["change_rms_heave_acceleration_pct"], r["change_rms_tyre_load_pct"],
                    r["change_rms_deflection_pct"]) for r in fc),
-            "full car (7-DOF ride), the device linearised at all four corners; tyre load and "
-            "deflection are means over the corners"))
+            "full car (7-DOF ride), the device at all four corners, linearised and with the "
+            "real force–velocity curve (nonlinear); tyre load and deflection are means over "
+            "the corners"))
     figs = [Figure(out / "vehicle" / res["figures"]["changes"],
                    "Changes in RMS body acceleration, tyre load and deflection against the "
                    "reference car (no inerter)")]

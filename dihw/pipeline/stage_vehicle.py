@@ -244,6 +244,9 @@ def vehicle_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]
     vmax, p99, v_lin = res["max_strut_speed"], res["p99_random_strut_speed"], res["linear_top_m_s"]
     curve_top = res["curve_top_m_s"]
     used = max(v for k, v in vmax.items() if k != "reference")
+    for row in res.get("full_car") or ():  # the full car's struts drive the device too
+        if row["variant"] != "reference" and "max_strut_speed" in row:
+            used = max(used, row["max_strut_speed"])
     out = [{"name": "speed range of the damper curve", "passed": used <= curve_top,
             "detail": f"largest strut speed in the simulations {used:.3g} m/s vs the curve's "
                       f"0–{curve_top:.3g} m/s (beyond it the table is extrapolated linearly)"}]
