@@ -8,6 +8,7 @@ the car, and check the numbers against closed forms and the study.
 from __future__ import annotations
 
 import base64
+import dataclasses
 import io
 import json
 import math
@@ -150,6 +151,34 @@ def test_full_car_real_curve_against_the_linearised_device(example):
                                ("rms_deflection", "rms_deflection")):
             qc_ratio = qc[(road, "nonlinear")][qc_key] / qc[(road, "linear")][qc_key]
             assert ratio(road, fc_key) == pytest.approx(qc_ratio, abs=0.01), (road, fc_key)
+
+
+def test_full_car_replace_drops_the_car_damper(example):
+    """``car.damper = "replace"``: the device alone (c_trans ≈ 460 N·s/m, or the curve) in
+    place of the car's 1500 N·s/m, as on the quarter car: deflections rise by about half
+    against the reference (measured over 1 s: +49 % linear, +44 % curve on the ISO road), and
+    the step then drives the strut past the curve's 5 m/s (6.0 m/s measured), which the
+    curve-range check reports."""
+    from dihw.pipeline.project import load_project
+    from dihw.pipeline.stage_fullcar import run_full_car
+    from dihw.pipeline.stage_vehicle import vehicle_checks
+
+    res = example["result"].results
+    project = load_project(example["dir"] / FILES[0])
+    short = dataclasses.replace(project, car=project.car.model_copy(update={"damper": "replace"}),
+                                options=project.options.model_copy(update={"duration": 1.0}))
+    rows = {(r["road"], r["variant"]): r for r in run_full_car(short, res)}
+    for v in ("linear", "nonlinear"):
+        assert rows[("random", v)]["change_rms_deflection_pct"] > 30.0
+        assert rows[("step", v)]["change_rms_deflection_pct"] > 30.0
+    top = res["eddy"]["velocity_m_s"][-1]
+    assert rows[("step", "nonlinear")]["max_strut_speed"] > top
+    checks = {c["name"]: c for c in vehicle_checks(project, res["vehicle"] | {
+        "full_car": list(rows.values())})}
+    assert not checks["speed range of the damper curve"]["passed"]
+    # the example's own run (parallel) stays inside the curve on both models
+    assert {c["name"]: c["passed"] for c in res["vehicle"]["checks"]}[
+        "speed range of the damper curve"]
 
 
 def test_report_has_every_section_with_real_numbers(example):

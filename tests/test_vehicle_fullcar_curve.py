@@ -71,15 +71,18 @@ def test_decoupled_front_axle_with_a_non_linear_table_is_the_quarter_car():
     """I_y = m_s l_f l_r: the front axle carries m_s l_r / L of the body as a point mass. A
     front-axle step with the same table at FL and FR keeps roll zero, so each front corner is
     the quarter car (m_s l_r / 2L, the front m_u, k, k_t) with that table, even though the
-    table is non-linear; "parallel": c = 1500 plus the table = the quarter car's table
-    F + 1500 v."""
+    table is non-linear and asymmetric; "parallel": c = 1500 plus the table = the quarter
+    car's table F + 1500 v."""
     car = STUDY.replace(I_y=STUDY.m_s * STUDY.l_f * STUDY.l_r)
-    table = eddy_like_table()
+    half = eddy_like_table()
+    # rebound (δ̇ < 0) 1.5 times harder than compression: a flipped strut-velocity sign
+    # convention would show
+    table = ForceVelocityTable(half.velocity, np.where(half.velocity < 0, 1.5, 1.0) * half.force)
     duration, n = 1.5, 1501
     res = simulate_full_car(car, step_road([0.1, 0.1, 0.0, 0.0], n), duration,
                             damper_curve=[table, table, None, None])
     wheelbase = car.l_f + car.l_r
-    v = np.linspace(0.0, 5.0, 31)
+    v = table.velocity
     qc = QuarterCar(m_s=car.m_s * car.l_r / (2 * wheelbase), m_u=40.5, k=17000.0, k_t=192000.0,
                     b=0.0, damper_curve=ForceVelocityTable(v, table(v) + 1500.0 * v))
     ref = simulate_quarter_car(qc, StepRoad(height=0.1), speed=20.0, duration=duration, dt=1e-3)
@@ -97,6 +100,10 @@ def test_decoupled_front_axle_with_a_non_linear_table_is_the_quarter_car():
     lin = simulate_full_car(car, step_road([0.1, 0.1, 0.0, 0.0], n), duration,
                             c=car.c + np.array([1.0, 1.0, 0.0, 0.0]) * table.linearised_damping)
     assert rel_err(lin.qdd[0, :, 0], res.qdd[0, :, 0]) > 0.05
+    mirrored = ForceVelocityTable(-table.velocity[::-1], -table.force[::-1])
+    flipped = simulate_full_car(car, step_road([0.1, 0.1, 0.0, 0.0], n), duration,
+                                damper_curve=[mirrored, mirrored, None, None])
+    assert rel_err(flipped.body_corner[0, :, 0], ref.z_s[:, 0]) > 0.01
 
 
 def test_batch_layouts_match_single_runs():
