@@ -22,7 +22,10 @@ modules, ``handling``, ``tyre``) live in their own modules. They run the
 quarter-car control laws on each corner
 (:func:`~dihw.vehicle.full_car_control.corner_controller`) and drive over the
 roads of :mod:`~dihw.vehicle.roads` as two tracks with the rear wheels delayed
-by wheelbase/speed (:class:`~dihw.vehicle.full_car_roads.TrackRoad`); their
+by wheelbase/speed (:class:`~dihw.vehicle.full_car_roads.TrackRoad`), with
+table dampers at any corner added to its c
+(:mod:`~dihw.vehicle.full_car_curves`, the quarter car's
+:class:`~dihw.vehicle.damper_curve.ForceVelocityTable`); their
 per-wheel arrays put the wheels last, (..., 4), and
 :func:`~dihw.vehicle.full_car_roads.wheels_last` is the one conversion from
 :func:`~dihw.vehicle.roads.wheel_inputs`' (4, ...).

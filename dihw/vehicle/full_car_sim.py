@@ -222,10 +222,9 @@ def simulate_full_car(car: FullCar, road: Any = None, duration: float = 5.0, dt:
         stage_z = None
         samples = np.stack([zg(j * dt) for j in range(n)])  # (n, 1 or n_batch, 4)
     curves = corner_curves(damper_curve)
-    n_batch = _batch_size(c_des, b_des, x0, samples[0] if samples.shape[1] > 1 else None)
-    if curves is not None and curves.n_batch > 1:
-        n_batch = _batch_size(c_des, b_des, x0, np.zeros((curves.n_batch, 4)),
-                              samples[0] if samples.shape[1] > 1 else None)
+    curve_batch = None if curves is None or curves.n_batch == 1 else np.zeros((curves.n_batch, 4))
+    n_batch = _batch_size(c_des, b_des, x0, curve_batch,
+                          samples[0] if samples.shape[1] > 1 else None)
     if curves is not None:
         curves = curves.expanded(n_batch)
     x = np.zeros((n_batch, 14)) if x0 is None else np.broadcast_to(
