@@ -124,6 +124,10 @@ def test_batch_layouts_match_single_runs():
     both = simulate_full_car(STUDY, road, 0.8, c=np.stack([STUDY.c, 0 * STUDY.c]),
                              damper_curve=[table] * 4)
     assert rel_err(both.qdd[1], batch.qdd[2]) < 1e-12
+    # a controller's c is the linear part: the curve is added to it
+    held = simulate_full_car(STUDY, road, 0.8, damper_curve=layout[1],
+                             controller=lambda t, s: (STUDY.c, STUDY.b))
+    assert rel_err(held.qdd[0], singles[1].qdd[0]) < 1e-12
 
 
 def test_curve_force_has_the_quarter_car_sign():
