@@ -45,6 +45,29 @@ def test_fullcar_controller_matches_the_api(capsys):
                                                             rel=1e-12)
 
 
+def test_fullcar_damper_curve_is_an_extra_damper_at_every_corner(capsys, tmp_path):
+    # a linear strut curve F = 800 v is exactly 800 N·s/m more at every corner
+    curve = tmp_path / "strut.csv"
+    v = np.linspace(0.0, 5.0, 11)
+    curve.write_text("# linear check curve\nvelocity_m_s,force_N\n"
+                     + "".join(f"{a},{800.0 * a}\n" for a in v))
+    report = run_json(capsys, "fullcar", CAR, "--wheels", "front", "--duration", "1",
+                      "--damper-curve", str(curve))
+    road = np.zeros((1001, 4))
+    road[:, :2] = 0.1
+    api = simulate_full_car(STUDY, road, duration=1.0, c=STUDY.c + 800.0).summary()
+    plain = simulate_full_car(STUDY, road, duration=1.0).summary()
+    for key in ("rms_heave_acceleration_m_s2", "peak_pitch_rad"):
+        assert report[key] == pytest.approx(api[key], rel=1e-9)
+        assert abs(report[key] / plain[key] - 1) > 0.01
+    assert report["damper_curve"] == str(curve)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("velocity_m_s,force_N\n0,0\n1,nan\n")
+    assert main(["vehicle", "fullcar", CAR, "--damper-curve", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "bad.csv" in err and err.count("error:") == 1
+
+
 def test_fullcar_iso_road_with_correlated_tracks_matches_the_api(capsys):
     report = run_json(capsys, "fullcar", CAR, "--road", "iso", "--road-param", "class=B",
                       "--road-param", "correlation=0.5", "--road-param", "seed=2",

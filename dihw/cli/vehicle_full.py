@@ -14,6 +14,7 @@ import click
 from dihw.errors import InputError
 from dihw.io.atomic import write_figure
 from dihw.vehicle.controllers import CONTROLLERS
+from dihw.vehicle.damper_curve import read_force_velocity_csv
 from dihw.vehicle.full_car import CORNERS, load_full_car, simulate_full_car
 from dihw.vehicle.full_car_control import corner_controller
 from dihw.vehicle.full_car_roads import INPUT_TYPES, WHEEL_SETS, road_input
@@ -151,6 +152,9 @@ _PARAM_HELP = ("Control-law parameter in SI, one value or four (FL,FR,RL,RR): c_
 @click.option("--dt", type=float, default=1e-3, show_default=True, help="DP5 step, s.")
 @click.option("--b-front", type=float, default=None, help="Front parallel inertance, kg.")
 @click.option("--b-rear", type=float, default=None, help="Rear parallel inertance, kg.")
+@click.option("--damper-curve", type=click.Path(dir_okay=False), default=None,
+              help="Strut force-velocity CSV (velocity_m_s, force_N; e.g. dihw eddy curve's "
+                   "strut_force_velocity.csv) added to the car's damper at every corner.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Folder for fullcar.csv and fullcar.png.")
@@ -158,8 +162,8 @@ _PARAM_HELP = ("Control-law parameter in SI, one value or four (FL,FR,RL,RR): c_
 def fullcar(ctx: click.Context, car_file: str, road_kind: str, road_params: tuple[str, ...],
             height: float, frequency: float, wheels: str, t_start: float,
             controller: str | None, params: tuple[str, ...], duration: float, dt: float,
-            b_front: float | None, b_rear: float | None, as_json: bool,
-            out: str | None) -> None:
+            b_front: float | None, b_rear: float | None, damper_curve: str | None,
+            as_json: bool, out: str | None) -> None:
     """Simulate the 7-DOF ride model of CAR_FILE ([full_car] table) over a road input."""
     car = load_full_car(car_file)
     if b_front is not None or b_rear is not None:
@@ -171,10 +175,13 @@ def fullcar(ctx: click.Context, car_file: str, road_kind: str, road_params: tupl
     road = road_input(road_kind, _road_spec(ctx, road_kind, road_params), duration=duration,
                       dt=dt)
     law = _controller(controller, params, car)
-    res = simulate_full_car(car, road, duration=duration, dt=dt, controller=law)
+    curve = read_force_velocity_csv(damper_curve) if damper_curve else None
+    res = simulate_full_car(car, road, duration=duration, dt=dt, controller=law,
+                            damper_curve=curve)
     freqs, _ = car.modal_frequencies()
     report = {**res.summary(), "modal_frequencies_Hz": [round(float(f), 6) for f in freqs],
-              "controller": controller or "passive", "road": road_kind}
+              "controller": controller or "passive", "road": road_kind,
+              "damper_curve": damper_curve}
     if out:
         cols = ["heave_m", *(f"deflection_{c}_m" for c in CORNERS)]
         report["files"] = _write(out, "fullcar", res.to_frame(), cols, "displacement (m)")
