@@ -36,18 +36,23 @@ def group() -> None:
               help="Do not write the full design table (for very large grids).")
 @click.option("--chunk-size", type=click.IntRange(min=1), default=1 << 19, show_default=True,
               help="Grid points evaluated per chunk (memory ≈ 200 B per point).")
+@click.option("--no-refine", is_flag=True,
+              help="Skip the continuous refinement of the selected design (exact target, "
+                   "least mass within the grid ranges and checks).")
 @click.option("--json", "as_json", is_flag=True, help="Print the JSON summary on stdout.")
 @click.option("--progress/--no-progress", default=None,
               help="Progress bar on stderr (default: when stderr is a terminal).")
 def enumerate_command(design_file: Path, out_dir: Path, formula: str | None, target: str | None,
                       tolerance_pct: float | None, strut_speed: str | None,
                       safety_factor: float | None, no_table: bool, chunk_size: int,
-                      as_json: bool, progress: bool | None) -> None:
+                      no_refine: bool, as_json: bool, progress: bool | None) -> None:
     """Enumerate a flywheel design space from DESIGN_FILE (TOML) and select a design.
 
     Writes designs.parquet (+ designs.csv when small), pareto.csv/.parquet,
     summary.json and scatter.png into --out. All quantities SI (lengths m,
-    inertance kg, mass kg, speed rad/s, stress Pa).
+    inertance kg, mass kg, speed rad/s, stress Pa). Unless --no-refine, the
+    selected design is also refined continuously (exact target inertance,
+    least mass) and reported beside it (summary key "refined").
     """
     from dihw.flywheel.enumeration_output import run_enumeration
     from dihw.flywheel.spec_file import load_enumeration_spec
@@ -63,12 +68,13 @@ def enumerate_command(design_file: Path, out_dir: Path, formula: str | None, tar
     spec = load_enumeration_spec(design_file, **overrides)
     result, files = run_enumeration(
         spec, out_dir, table=not no_table, chunk_size=chunk_size,
-        progress=sys.stderr.isatty() if progress is None else progress,
+        progress=sys.stderr.isatty() if progress is None else progress, refine=not no_refine,
     )
     for warning in result.warnings:
         click.echo(f"warning: {warning}", err=True)
+    summary = json.loads(files["summary"].read_text())
     if as_json:
-        click.echo(json.dumps(json.loads(files["summary"].read_text()), indent=2))
+        click.echo(json.dumps(summary, indent=2))
         return
     click.echo(result.message)
     shown = result.selected or result.closest
@@ -81,9 +87,28 @@ def enumerate_command(design_file: Path, out_dir: Path, formula: str | None, tar
         value = shown[key]
         text = f"{value:.6g}" if isinstance(value, float) else str(value)
         click.echo(f"  {key + (f' [{unit}]' if unit else ''):24s} {text}")
+    if "refined" in summary:
+        _echo_refined(summary["refined"], shown, units)
     click.echo("\nwritten:")
     for kind, path in files.items():
         click.echo(f"  {kind:15s} {path}")
+
+
+def _echo_refined(refined: dict, grid: dict, units: dict[str, str]) -> None:
+    """The continuous refinement beside the grid design, or why there is none."""
+    if not refined["ok"]:
+        click.echo(f"\nrefinement: none ({refined['reason']}).")
+        return
+    design = refined["design"]
+    click.echo(f"\nrefined design (continuous, exact target; from the {refined['from']} design; "
+               f"on {', '.join(refined['active']) or 'no bound'}):")
+    click.echo(f"  {'':24s} {'grid':>12s} {'refined':>12s}")
+    for key, unit in units.items():
+        if key in ("material", "density", "gear_ratio"):
+            continue
+        click.echo(f"  {key + f' [{unit}]':24s} {grid[key]:12.6g} {design[key]:12.6g}")
+    if refined["mass_saving"] is not None:
+        click.echo(f"  mass saving [kg]         {refined['mass_saving']:.6g}")
 
 
 @group.command("inertia")

@@ -18,6 +18,7 @@ from dihw.flywheel.enumeration import (
     _frame,
     enumerate_designs,
 )
+from dihw.flywheel.refine import refine_selection
 from dihw.io.atomic import atomic_path, write_figure, write_json
 
 __all__ = ["CSV_ROW_LIMIT", "plot_enumeration", "run_enumeration"]
@@ -33,12 +34,18 @@ def run_enumeration(
     table: bool = True,
     chunk_size: int = 1 << 19,
     progress: bool = False,
+    refine: bool = True,
 ) -> tuple[EnumerationResult, dict[str, Path]]:
     """Enumerate ``spec`` and write its files into ``out_dir``.
 
     Files: ``designs.parquet`` (every design, streamed chunk by chunk; also
     ``designs.csv`` when at most :data:`CSV_ROW_LIMIT` rows), ``pareto.csv``
     and ``pareto.parquet``, ``summary.json`` and ``scatter.png``.
+
+    With ``refine`` the summary also holds ``refined``: the continuous
+    refinement (:func:`~dihw.flywheel.refine.refine_selection`) of the grid
+    selection, or of the closest design when nothing is selected, with
+    ``from`` saying which.
 
     Parameters
     ----------
@@ -52,6 +59,8 @@ def run_enumeration(
         Grid points per chunk.
     progress : bool
         Show a progress bar.
+    refine : bool
+        Add the continuous refinement to the summary (key ``refined``).
 
     Returns
     -------
@@ -96,6 +105,9 @@ def run_enumeration(
     files["pareto_parquet"] = out / "pareto.parquet"
     files["plot"] = plot_enumeration(result, out / "scatter.png")
     summary = result.summary()
+    if refine:
+        summary["refined"] = refine_selection(spec, result.selected or result.closest)
+        summary["refined"]["from"] = "selected" if result.selected else "closest"
     summary["files"] = {k: str(v) for k, v in files.items()}
     summary["files"]["summary"] = str(out / "summary.json")
     files["summary"] = write_json(out / "summary.json", summary)
