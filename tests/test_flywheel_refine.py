@@ -23,6 +23,20 @@ from dihw.flywheel.spec_file import load_enumeration_spec
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
+SMALL = """
+[enumeration]
+mechanism = "rack_pinion"
+target_inertance = "6 kg"
+tolerance_pct = 0.35
+materials = ["Al"]
+
+[grid]
+d_o = { min = "140 mm", max = "150 mm", step = "1 mm" }
+d_i = { min = "10 mm", max = "20 mm", step = "5 mm" }
+t = { min = "5 mm", max = "6 mm", step = "1 mm" }
+pinion_diameter = { min = "20 mm", max = "22 mm", step = "1 mm" }
+"""
+
 
 @pytest.fixture(scope="module")
 def rack_pinion():
@@ -162,19 +176,17 @@ def test_unreachable_target_and_failed_checks_say_why():
     assert not refused["ok"] and "stress/speed checks" in refused["reason"]
 
 
-SMALL = """
-[enumeration]
-mechanism = "rack_pinion"
-target_inertance = "6 kg"
-tolerance_pct = 0.35
-materials = ["Al"]
+def test_a_tolerance_the_grid_cannot_meet_is_met_from_the_closest_design(tmp_path, capsys):
+    path = tmp_path / "design.toml"
+    path.write_text(SMALL)
+    assert main(["flywheel", "enumerate", str(path), "--out", str(tmp_path), "--tolerance",
+                 "0.01", "--json", "--no-table", "--no-progress"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["selected"] is None and summary["refined"]["from"] == "closest"
+    assert abs(summary["closest"]["error_pct"]) > 0.01
+    assert summary["refined"]["ok"]
+    assert summary["refined"]["design"]["inertance"] == pytest.approx(6.0, rel=1e-9)
 
-[grid]
-d_o = { min = "140 mm", max = "150 mm", step = "1 mm" }
-d_i = { min = "10 mm", max = "20 mm", step = "5 mm" }
-t = { min = "5 mm", max = "6 mm", step = "1 mm" }
-pinion_diameter = { min = "20 mm", max = "22 mm", step = "1 mm" }
-"""
 
 
 def test_cli_reports_the_refinement_beside_the_selection_unless_told_not(tmp_path, capsys):

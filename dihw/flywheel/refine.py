@@ -121,6 +121,7 @@ class _Problem:
         self.bounds = {k: (min(a.values), max(a.values)) for k, a in axes.items()}
         self.free = [k for k, (lo, hi) in self.bounds.items() if hi > lo]
         self.t_lo, self.t_hi = min(spec.t.values), max(spec.t.values)
+        self.scale = 1.0  # objective unit (kg): the start's mass, set by solve()
 
     def point(self, u: np.ndarray) -> dict[str, float]:
         x = {k: lo for k, (lo, _) in self.bounds.items()}
