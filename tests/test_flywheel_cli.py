@@ -10,19 +10,7 @@ from dihw.cli import main
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 DATA = Path(__file__).resolve().parent / "data"
 
-GOOD = """
-[enumeration]
-mechanism = "rack_pinion"
-target_inertance = "6 kg"
-tolerance_pct = 0.35
-materials = ["Al"]
-
-[grid]
-d_o = { min = "140 mm", max = "150 mm", step = "1 mm" }
-d_i = { min = "10 mm", max = "20 mm", step = "5 mm" }
-t = { min = "5 mm", max = "6 mm", step = "1 mm" }
-pinion_diameter = { min = "20 mm", max = "22 mm", step = "1 mm" }
-"""
+GOOD = (DATA / "small_rack_pinion_study.toml").read_text()
 
 
 def test_enumerate_json_has_the_documented_keys(tmp_path, capsys):

@@ -23,19 +23,8 @@ from dihw.flywheel.spec_file import load_enumeration_spec
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
-SMALL = """
-[enumeration]
-mechanism = "rack_pinion"
-target_inertance = "6 kg"
-tolerance_pct = 0.35
-materials = ["Al"]
-
-[grid]
-d_o = { min = "140 mm", max = "150 mm", step = "1 mm" }
-d_i = { min = "10 mm", max = "20 mm", step = "5 mm" }
-t = { min = "5 mm", max = "6 mm", step = "1 mm" }
-pinion_diameter = { min = "20 mm", max = "22 mm", step = "1 mm" }
-"""
+SMALL = (Path(__file__).resolve().parent / "data" / "small_rack_pinion_study.toml"
+         ).read_text()
 
 
 @pytest.fixture(scope="module")
