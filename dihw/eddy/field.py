@@ -28,6 +28,8 @@ __all__ = [
     "coil_equivalent_remanence",
     "demagnetising_factor",
     "footprint_mean_bz",
+    "image_face",
+    "image_factor",
     "pole_faces",
     "thickness_mean_bz",
 ]
@@ -44,7 +46,18 @@ class ChargedFace:
     density: float
 
 
-def _image(face: ChargedFace, plane_z: float, k: float) -> ChargedFace:
+def image_factor(relative_permeability: float) -> float:
+    """First-image factor (μ_r − 1)/(μ_r + 1) of a permeable plane (dimensionless).
+
+    ``relative_permeability`` μ_r of the plane (or a rod's apparent permeability).
+    """
+    mu = relative_permeability
+    return (mu - 1.0) / (mu + 1.0)
+
+
+def image_face(face: ChargedFace, plane_z: float, k: float) -> ChargedFace:
+    """Image of charged ``face`` in a permeable plane at z = ``plane_z`` (m), factor ``k``
+    (:func:`image_factor`): mirrored in z, density scaled by −k."""
     return ChargedFace(face.footprint, 2.0 * plane_z - face.z, -k * face.density)
 
 
@@ -79,9 +92,9 @@ def pole_faces(footprint: Footprint, side: str, polarity: int, remanence: float,
              ChargedFace(footprint, bottom, -polarity * remanence)]
     images = []
     if back_iron_k:
-        images += [_image(f, far, back_iron_k) for f in faces]
+        images += [image_face(f, far, back_iron_k) for f in faces]
     if pole_piece_k:
-        images += [_image(f, -near, pole_piece_k) for f in faces]
+        images += [image_face(f, -near, pole_piece_k) for f in faces]
     return faces + images
 
 

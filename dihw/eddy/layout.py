@@ -16,9 +16,10 @@ import numpy as np
 from dihw.eddy import design as d
 from dihw.eddy.field import (
     ChargedFace,
-    _image,
     apparent_permeability,
     coil_equivalent_remanence,
+    image_face,
+    image_factor,
     pole_faces,
 )
 from dihw.eddy.field_grid import grid_field
@@ -180,8 +181,7 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
         magnet_fps = _footprints(shape, dims, m.segments, m.coverage, 0.0, "magnets")
         k = 0.0
         if m.back_iron is not None:
-            mu = m.back_iron.relative_permeability
-            k = (mu - 1.0) / (mu + 1.0)
+            k = image_factor(m.back_iron.relative_permeability)
         gaps = {"lower": m.gap, "upper": m.gap if m.gap_upper is None else m.gap_upper}
         magnet_faces: list[ChargedFace] = []
         for fp in magnet_fps:
@@ -210,8 +210,9 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
             mu = apparent_permeability(core.relative_permeability, c.core_length,
                                        magnet_fps[0].area)
             plane = 0.5 * t + c.gap
-            faces += [_image(f, plane, (mu - 1.0) / (mu + 1.0)) for f in magnet_faces]
-            resolved["coils"]["facing_core_image_factor"] = (mu - 1.0) / (mu + 1.0)
+            k_core = image_factor(mu)
+            faces += [image_face(f, plane, k_core) for f in magnet_faces]
+            resolved["coils"]["facing_core_image_factor"] = k_core
         else:
             shape, dims = resolve_footprint(c.footprint, disc, "coils", resolved)
             offset = 0.0
@@ -234,8 +235,7 @@ def build_layout(design: d.EddyDesign, quadrature: int = 16, fields: bool = True
         resolved["coils"]["equivalent_remanence_T"] = b_eq
         kp = 0.0
         if c.configuration == "one_pole_piece":
-            mu = core.relative_permeability
-            kp = (mu - 1.0) / (mu + 1.0)
+            kp = image_factor(core.relative_permeability)
         for fp in coil_fps:
             for side, pol in sides:
                 for other in by_side[side]:
