@@ -201,6 +201,24 @@ def test_full_car_replace_drops_the_car_damper(example):
     ]
 
 
+def test_compiled_ahead_vehicle_stages_give_the_results_of_a_plain_run(example, tmp_path):
+    """The example ran with its vehicle kernels compiled ahead in a second process (where
+    :func:`dihw.pipeline.compile_ahead.available`); the stages run here, in this process
+    alone, give the same rows to the last digit."""
+    from dihw.pipeline.compile_ahead import available
+    from dihw.pipeline.project import load_project
+    from dihw.pipeline.stage_fullcar import full_car_rows
+    from dihw.pipeline.stage_vehicle import run_vehicle
+
+    log = "\n".join(example["log"])
+    assert ("kernels compiled ahead" in log) == available()
+    res = example["result"].results
+    project = load_project(example["dir"] / FILES[0])
+    upstream = {k: res[k] for k in ("flywheel", "eddy")}
+    assert run_vehicle(project, upstream, tmp_path)["rows"] == res["vehicle"]["rows"]
+    assert full_car_rows(project, upstream) == res["full_car"]["rows"]
+
+
 def test_report_has_every_section_with_real_numbers(example):
     md = (example["out"] / "report.md").read_text()
     for title in (

@@ -25,8 +25,9 @@ from typing import Any
 
 from dihw.pipeline import stage_coils, stage_eddy, stage_flywheel, stage_fullcar, stage_vehicle
 from dihw.pipeline.cache import MANIFEST, RESULT, StageCache
+from dihw.pipeline.compile_ahead import CompileAhead
 from dihw.pipeline.project import Project, load_project
-from dihw.pipeline.stage import Stage, stage_key
+from dihw.pipeline.stage import CompilesAhead, Stage, stage_key
 
 __all__ = ["LOCK_FILE", "STAGES", "RunResult", "run_project", "run_stages"]
 
@@ -81,6 +82,7 @@ def run_stages(
     *,
     say: Callable[[str], None] = lambda _s: None,
     total: int | None = None,
+    compile_ahead: bool = True,
 ) -> tuple[dict[str, dict], dict[str, str], dict[str, bool]]:
     """Run the stages that apply to ``project``, each taken from ``cache`` when its key hits.
 
@@ -102,6 +104,10 @@ def run_stages(
         Receives each progress line.
     total : int, optional
         The step count shown in the progress lines (default: the stages that apply).
+    compile_ahead : bool
+        Let the stages that will compute numba kernels compile them in a second process
+        while the earlier stages run (:mod:`dihw.pipeline.compile_ahead`; the same
+        results either way, sooner on a cold cache).
 
     Returns
     -------
@@ -114,38 +120,61 @@ def run_stages(
     results: dict[str, dict] = {}
     keys: dict[str, str] = {}
     hits: dict[str, bool] = {}
-    for i, stage in enumerate(todo, start=1):
-        name = stage.name
-        key = keys[name] = stage_key(stage, project, keys)
-        tag = f"[{i}/{total}] {name}"
-        cached, problem = cache.lookup(name, key)
-        if problem is not None:
-            say(f"{tag}: cache entry {key[:12]} is damaged ({problem}): recomputing")
-        hits[name] = cached is not None
-        if cached is not None:
-            say(f"{tag}: cache hit ({key[:12]})")
-            res = cached
-        else:
-            say(f"{tag}: computing ({key[:12]})")
-            upstream = {n: copy.deepcopy(stored[n]) for n in stage.needs if n in stored}
-            folder = cache.staging(name)
-            try:
+    # the keys hash inputs only, so every stage's entry is looked up before any runs, and
+    # the stages that will compute and can compile ahead start doing so now
+    found = {}
+    for stage in todo:
+        keys[stage.name] = stage_key(stage, project, keys)
+        found[stage.name] = cache.lookup(stage.name, keys[stage.name])
+    applied = {s.name for s in todo}
+    ahead = CompileAhead(
+        project,
+        [
+            (s.name, s.warm_up, frozenset(n for n in s.needs if n in applied))
+            for s in todo
+            if compile_ahead and isinstance(s, CompilesAhead) and found[s.name][0] is None
+        ],
+    )
+    try:
+        for i, stage in enumerate(todo, start=1):
+            name, key = stage.name, keys[stage.name]
+            tag = f"[{i}/{total}] {name}"
+            cached, problem = found[name]
+            if problem is not None:
+                say(f"{tag}: cache entry {key[:12]} is damaged ({problem}): recomputing")
+            hits[name] = cached is not None
+            if cached is not None:
+                say(f"{tag}: cache hit ({key[:12]})")
+                res = cached
+            else:
                 t0 = time.perf_counter()
-                res = stage.run(project, upstream, folder)
-                res["figures"] = stage.plots(res, folder)
-                res["elapsed_s"] = time.perf_counter() - t0
-                cache.put(name, key, res, staging=folder)
-            finally:
-                shutil.rmtree(folder, ignore_errors=True)  # gone after a commit; else debris
-            say(f"{tag}: done in {res['elapsed_s']:.1f} s")
-            # what a later hit will read (JSON types), so a hit and a miss pass on the same
-            res = cache.get(name, key) or res
-        stored[name] = res
-        # the verdicts depend on the targets, which no key holds: they go to the report,
-        # never to a later stage
-        judged = copy.deepcopy(res)
-        judged["checks"] = stage.checks(project, judged)
-        results[name] = judged
+                if name in ahead.names and ahead.wait(name):
+                    waited = time.perf_counter() - t0
+                    ready = f"kernels compiled ahead, {waited:.1f} s wait"
+                    say(f"{tag}: computing ({key[:12]}; {ready})")
+                else:
+                    say(f"{tag}: computing ({key[:12]})")
+                upstream = {n: copy.deepcopy(stored[n]) for n in stage.needs if n in stored}
+                folder = cache.staging(name)
+                try:
+                    res = stage.run(project, upstream, folder)
+                    res["figures"] = stage.plots(res, folder)
+                    # the wait for its kernels included: what the stage cost this run
+                    res["elapsed_s"] = time.perf_counter() - t0
+                    cache.put(name, key, res, staging=folder)
+                finally:
+                    shutil.rmtree(folder, ignore_errors=True)  # gone after a commit; else debris
+                say(f"{tag}: done in {res['elapsed_s']:.1f} s")
+                # what a later hit will read (JSON types), so a hit and a miss pass on the same
+                res = cache.get(name, key) or res
+            stored[name] = res
+            # the verdicts depend on the targets, which no key holds: they go to the report,
+            # never to a later stage
+            judged = copy.deepcopy(res)
+            judged["checks"] = stage.checks(project, judged)
+            results[name] = judged
+    finally:
+        ahead.close()
     return results, keys, hits
 
 
@@ -154,6 +183,7 @@ def run_project(
     out_dir: str | os.PathLike[str],
     *,
     log: Callable[[str], None] | None = print,
+    compile_ahead: bool = True,
 ) -> RunResult:
     """Run a project through every stage and write ``report.html`` and ``report.md``.
 
@@ -170,6 +200,8 @@ def run_project(
         under ``.cache/``.
     log : callable, optional
         Receives each progress line (default ``print``; None for silence).
+    compile_ahead : bool
+        See :func:`run_stages`.
 
     Returns
     -------
@@ -195,13 +227,17 @@ def run_project(
         say(f"waiting for another dihw run into {out} to finish")
         lock.acquire()
     try:
-        return _run_locked(project, out, say, lines)
+        return _run_locked(project, out, say, lines, compile_ahead)
     finally:
         lock.release()
 
 
 def _run_locked(
-    project: Project, out: Path, say: Callable[[str], None], lines: list[str]
+    project: Project,
+    out: Path,
+    say: Callable[[str], None],
+    lines: list[str],
+    compile_ahead: bool,
 ) -> RunResult:
     cache = StageCache(out / ".cache")
     for stage in STAGES:  # under the lock, half-built folders can only be a killed run's
@@ -209,7 +245,9 @@ def _run_locked(
         for debris in out.glob(f".{stage.name}.*-*"):
             shutil.rmtree(debris, ignore_errors=True)
     total = sum(s.applies(project) for s in STAGES) + 1
-    results, keys, hits = run_stages(project, cache, say=say, total=total)
+    results, keys, hits = run_stages(
+        project, cache, say=say, total=total, compile_ahead=compile_ahead
+    )
     for name, key in keys.items():
         _publish(cache.path(name, key), out / name)
     say(f"[{total}/{total}] report: writing")

@@ -29,7 +29,7 @@ from dihw.pipeline.cache import input_hash
 if TYPE_CHECKING:  # the protocol only names the type; importing it would load every model
     from dihw.pipeline.project import Project
 
-__all__ = ["Stage", "bundled_table_digests", "stage_key"]
+__all__ = ["CompilesAhead", "Stage", "bundled_table_digests", "stage_key"]
 
 
 @runtime_checkable
@@ -66,6 +66,19 @@ class Stage(Protocol):
 
     def plots(self, result: dict[str, Any], out_dir: Path) -> dict[str, str]:
         """Write the stage's figures from its result into ``out_dir``; name -> file name."""
+        ...
+
+
+@runtime_checkable
+class CompilesAhead(Protocol):
+    """A stage whose run compiles numba kernels and that can compile them before its
+    upstream results exist (:mod:`dihw.pipeline.compile_ahead` runs it in a second process
+    while the earlier stages run)."""
+
+    def warm_up(self, project: Project, upstream: frozenset[str]) -> None:
+        """Compile, into numba's on-disk cache, what :meth:`Stage.run` will compile, using
+        stand-ins for the results of the ``upstream`` stages it will see (names); computes
+        and writes nothing else."""
         ...
 
 

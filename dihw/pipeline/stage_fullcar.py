@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from dihw.pipeline.project import Project
-from dihw.pipeline.stage_vehicle import curve_range_check, flywheel_speed_check
+from dihw.pipeline.stage_vehicle import curve_range_check, flywheel_speed_check, stand_in_upstream
 from dihw.vehicle.damper_curve import ForceVelocityTable
 from dihw.vehicle.full_car import load_full_car, simulate_full_car
 from dihw.vehicle.road_schema import build_road
@@ -37,6 +37,7 @@ __all__ = [
     "full_car_inputs",
     "full_car_rows",
     "run_full_car",
+    "warm_up_full_car",
 ]
 
 #: The full-car variants, in the order of the rows on each road.
@@ -65,7 +66,9 @@ def full_car_inputs(project: Project) -> dict[str, Any]:
     }
 
 
-def full_car_rows(project: Project, upstream: dict[str, dict]) -> list[dict[str, Any]]:
+def full_car_rows(
+    project: Project, upstream: dict[str, dict], duration: float | None = None
+) -> list[dict[str, Any]]:
     """Rows (road, variant, RMS heave/pitch/roll acceleration, mean RMS tyre load and
     deflection over the corners, largest strut speed over the corners, changes against
     the reference), SI units.
@@ -76,6 +79,8 @@ def full_car_rows(project: Project, upstream: dict[str, dict]) -> list[dict[str,
         The validated project.
     upstream : dict
         Results of the earlier stages by stage name (JSON, SI units).
+    duration : float, optional
+        Simulated time, s (default the project's ``options.duration``).
     """
     car = load_full_car(project.full_car_path)
     b = upstream["flywheel"]["inertance"]
@@ -86,7 +91,8 @@ def full_car_rows(project: Project, upstream: dict[str, dict]) -> list[dict[str,
     table = ForceVelocityTable(np.asarray(eddy["velocity_m_s"]), np.asarray(eddy["force_N"]))
     curves = [[None] * 4, [None] * 4, [table] * 4]
     opt = project.options
-    t = np.arange(round(opt.duration / opt.dt) + 1) * opt.dt
+    duration = opt.duration if duration is None else duration
+    t = np.arange(round(duration / opt.dt) + 1) * opt.dt
     speeds = project.roads.speeds()
     roads = {}
     if project.roads.step is not None:
@@ -100,7 +106,7 @@ def full_car_rows(project: Project, upstream: dict[str, dict]) -> list[dict[str,
     rows = []
     for name, (left, right) in roads.items():
         z = wheel_inputs(left, right, t, speeds[name], car.l_f + car.l_r).T
-        res = simulate_full_car(car, z, opt.duration, opt.dt, c=c, b=bb, damper_curve=curves)
+        res = simulate_full_car(car, z, duration, opt.dt, c=c, b=bb, damper_curve=curves)
         strut_speed = np.abs(res.qd @ car.deflection_map.T).max(axis=(1, 2))
         values = {
             "rms_heave_acceleration": _rms(res.qdd[:, :, 0]),
@@ -146,6 +152,21 @@ def run_full_car(project: Project, upstream: dict[str, dict], out_dir: Path) -> 
     }
 
 
+def warm_up_full_car(project: Project, upstream: frozenset[str]) -> None:
+    """Compile what :func:`run_full_car` will compile: its rows for two steps, the device's
+    numbers stood in (:func:`dihw.pipeline.stage_vehicle.stand_in_upstream`); nothing is
+    written.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : frozenset of str
+        The upstream stages whose results the run will see.
+    """
+    full_car_rows(project, stand_in_upstream(upstream), duration=2 * project.options.dt)
+
+
 def full_car_checks(project: Project, res: dict[str, Any]) -> list[dict[str, Any]]:
     """The full car's strut speeds against the damper curve's range and the flywheel limit.
 
@@ -176,6 +197,7 @@ class FullCarStage:
     inputs = staticmethod(full_car_inputs)
     run = staticmethod(run_full_car)
     checks = staticmethod(full_car_checks)
+    warm_up = staticmethod(warm_up_full_car)
 
     def plots(self, result: dict[str, Any], out_dir: Path) -> dict[str, str]:
         """None: the report tabulates the rows."""

@@ -48,8 +48,10 @@ __all__ = [
     "plot_changes",
     "plot_step",
     "run_vehicle",
+    "stand_in_upstream",
     "vehicle_checks",
     "vehicle_inputs",
+    "warm_up_vehicle",
 ]
 
 METRICS = ("rms_acceleration", "rms_tyre_load", "rms_deflection")
@@ -181,6 +183,54 @@ def plot_changes(rows: list[dict[str, Any]], path: Path) -> Path:
     return write_figure(fig, path, dpi=100)
 
 
+def _cases(
+    variants: dict[str, tuple[QuarterCar, Any]], roads: dict[str, tuple[Road, float]]
+) -> list[QuarterCarCase]:
+    # every variant on every road as one batch of the vehicle engine
+    return [
+        QuarterCarCase(car, road, controller, speed)
+        for road, speed in roads.values()
+        for car, controller in variants.values()
+    ]
+
+
+def stand_in_upstream(names: frozenset[str]) -> dict[str, dict]:
+    """Stand-ins for the upstream results the vehicle stages read (those of the stages
+    ``names``): an inertance of 1 kg, a two-point force-velocity curve of 1000 N·s/m and
+    coils of 500-2000 N·s/m. They have the types and keys of the real results, so the
+    stages build the same kinds of cases from them (what the engines compile for); their
+    values are not used for anything else.
+    """
+    out: dict[str, dict] = {
+        "flywheel": {"inertance": 1.0, "ratio": 1.0},
+        "eddy": {
+            "velocity_m_s": [0.0, 1.0],
+            "force_N": [0.0, 1000.0],
+            "c_trans": 1000.0,
+            "linear_velocity_range": [0.0, 1.0],
+        },
+        "coils": {"c_min": 500.0, "c_max": 2000.0},
+    }
+    return {k: v for k, v in out.items() if k in names}
+
+
+def warm_up_vehicle(project: Project, upstream: frozenset[str]) -> None:
+    """Compile what :func:`run_vehicle` will compile: the same batch of cases (every
+    variant on every road) for two steps, the device's numbers stood in
+    (:func:`stand_in_upstream`); nothing is written.
+
+    Parameters
+    ----------
+    project : Project
+        The validated project.
+    upstream : frozenset of str
+        The upstream stages whose results the run will see.
+    """
+    opt = project.options
+    cases = _cases(_variants(project, stand_in_upstream(upstream)), build_roads(project))
+    simulate_cases(cases, duration=2 * opt.dt, dt=opt.dt)
+
+
 def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> dict[str, Any]:
     """Simulate every variant on every road; JSON result with rows, exact RMS and speeds.
 
@@ -201,18 +251,7 @@ def run_vehicle(project: Project, upstream: dict[str, dict], out_dir: Path) -> d
     v_lin = upstream["eddy"]["linear_velocity_range"][1]
     p99_random: dict[str, float] = {}
     roads = build_roads(project)
-    # every variant on every road as one batch of the vehicle engine
-    responses = iter(
-        simulate_cases(
-            [
-                QuarterCarCase(car, road, controller, speed)
-                for road, speed in roads.values()
-                for car, controller in variants.values()
-            ],
-            duration=opt.duration,
-            dt=opt.dt,
-        )
-    )
+    responses = iter(simulate_cases(_cases(variants, roads), duration=opt.duration, dt=opt.dt))
     for road_name, (road, _speed) in roads.items():
         step = road.height if isinstance(road, StepRoad) else None
         ref = None
@@ -364,6 +403,7 @@ class VehicleStage:
     inputs = staticmethod(vehicle_inputs)
     run = staticmethod(run_vehicle)
     checks = staticmethod(vehicle_checks)
+    warm_up = staticmethod(warm_up_vehicle)
 
     def plots(self, result: dict[str, Any], out_dir: Path) -> dict[str, str]:
         """The RMS changes (``rms_changes.png``) and the step response (``step_response.png``,
