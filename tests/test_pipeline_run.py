@@ -260,6 +260,8 @@ def test_car_only_change_reruns_only_the_vehicle(example):
     assert "[2/5] eddy: cache hit" in text
     assert "[3/5] vehicle: computing" in text
     assert "[4/5] full_car: cache hit" in text  # the full car has its own car file
+    # nothing computes before the vehicle stage, so nothing to compile ahead beside
+    assert "compiled ahead" not in text
     assert again.keys["eddy"] == example["result"].keys["eddy"]
     assert again.keys["vehicle"] != example["result"].keys["vehicle"]
     assert again.hits == {"flywheel": True, "eddy": True, "vehicle": False, "full_car": True}

@@ -127,14 +127,16 @@ def run_stages(
         keys[stage.name] = stage_key(stage, project, keys)
         found[stage.name] = cache.lookup(stage.name, keys[stage.name])
     applied = {s.name for s in todo}
-    ahead = CompileAhead(
-        project,
-        [
-            (s.name, s.warm_up, frozenset(n for n in s.needs if n in applied))
-            for s in todo
-            if compile_ahead and isinstance(s, CompilesAhead) and found[s.name][0] is None
-        ],
-    )
+    jobs = [
+        (i, (s.name, s.warm_up, frozenset(n for n in s.needs if n in applied)))
+        for i, s in enumerate(todo)
+        if compile_ahead and isinstance(s, CompilesAhead) and found[s.name][0] is None
+    ]
+    # worth a second process only while a stage before them computes (else the stage
+    # would just wait for the child to do what it can do itself)
+    if jobs and all(found[s.name][0] is not None for s in todo[: jobs[0][0]]):
+        jobs = []
+    ahead = CompileAhead(project, [job for _, job in jobs])
     try:
         for i, stage in enumerate(todo, start=1):
             name, key = stage.name, keys[stage.name]
