@@ -12,7 +12,7 @@ Variants, each on every road, against the car file as it is:
 
 Roads: the project's step under both tracks, and two independent ISO tracks
 (left, right) of the project's class and seed; rear wheels follow the front
-ones with the wheelbase delay. The three variants run as one batch.
+ones with the wheelbase delay. The three variants on both roads run as one batch.
 """
 
 from __future__ import annotations
@@ -103,24 +103,39 @@ def full_car_rows(
         roads["random"] = track_pair(
             lambda s: build_road(r.model_copy(update={"seed": s})), 0.0, seed=r.seed
         )
+    # every variant on every road as one batch (a road per member)
+    heights = [
+        wheel_inputs(left, right, t, speeds[name], car.l_f + car.l_r).T
+        for name, (left, right) in roads.items()
+    ]
+    z = np.stack([h for h in heights for _ in VARIANTS])
+    n_roads = len(roads)
+    res = simulate_full_car(
+        car,
+        z,
+        duration,
+        opt.dt,
+        c=np.tile(c, (n_roads, 1)),
+        b=np.tile(bb, (n_roads, 1)),
+        damper_curve=curves * n_roads,
+    )
+    strut_speed = np.abs(res.qd @ car.deflection_map.T).max(axis=(1, 2))
+    values = {
+        "rms_heave_acceleration": _rms(res.qdd[:, :, 0]),
+        "rms_roll_acceleration": _rms(res.qdd[:, :, 1]),
+        "rms_pitch_acceleration": _rms(res.qdd[:, :, 2]),
+        "rms_tyre_load": _rms(res.tyre_load).mean(axis=1),
+        "rms_deflection": _rms(res.deflection).mean(axis=1),
+    }
     rows = []
-    for name, (left, right) in roads.items():
-        z = wheel_inputs(left, right, t, speeds[name], car.l_f + car.l_r).T
-        res = simulate_full_car(car, z, duration, opt.dt, c=c, b=bb, damper_curve=curves)
-        strut_speed = np.abs(res.qd @ car.deflection_map.T).max(axis=(1, 2))
-        values = {
-            "rms_heave_acceleration": _rms(res.qdd[:, :, 0]),
-            "rms_roll_acceleration": _rms(res.qdd[:, :, 1]),
-            "rms_pitch_acceleration": _rms(res.qdd[:, :, 2]),
-            "rms_tyre_load": _rms(res.tyre_load).mean(axis=1),
-            "rms_deflection": _rms(res.deflection).mean(axis=1),
-        }
-        for i, variant in enumerate(VARIANTS):
+    for j, name in enumerate(roads):
+        first = j * len(VARIANTS)
+        for i, variant in enumerate(VARIANTS, start=first):
             row = {"road": name, "variant": variant} | {k: float(v[i]) for k, v in values.items()}
             row["max_strut_speed"] = float(strut_speed[i])
             for k, v in values.items():
                 # undefined against a zero reference (roll on a symmetric step)
-                ref = v[0]
+                ref = v[first]
                 row[f"change_{k}_pct"] = float(100.0 * (v[i] - ref) / ref) if ref else None
             rows.append(row)
     return rows
