@@ -43,11 +43,12 @@ a design file's ``[full_car]`` table into the
 :class:`~dihw.vehicle.full_car.model.FullCar` those simulators take.
 """
 
+import importlib
+from typing import Any
+
 from dihw.vehicle.controllers import CONTROLLERS, make_controller
 from dihw.vehicle.damper_curve import ForceVelocityTable, read_force_velocity_csv
-from dihw.vehicle.full_car.file import load_full_car
 from dihw.vehicle.metrics import response_metrics, rms, step_metrics
-from dihw.vehicle.quarter_car.design_file import load_vehicle_design
 from dihw.vehicle.quarter_car.linear import stationary_rms, step_response, transfer_function
 from dihw.vehicle.quarter_car.model import (
     GearMechanism,
@@ -67,6 +68,27 @@ from dihw.vehicle.roads import (
     track_pair,
     wheel_inputs,
 )
+
+#: Public names imported on first use: the file readers pull in the full car and the
+#: pydantic schemas (~0.3 s of imports, ``python -X importtime``), which a simulation
+#: does not need (issue 14's first call in a new process).
+_ON_FIRST_USE = {
+    "load_full_car": "dihw.vehicle.full_car.file",
+    "load_vehicle_design": "dihw.vehicle.quarter_car.design_file",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _ON_FIRST_USE:
+        value = getattr(importlib.import_module(_ON_FIRST_USE[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
 
 __all__ = [
     "CONTROLLERS",
