@@ -168,38 +168,61 @@ def test_batch_splits_by_variant_and_each_variant_has_its_own_cached_kernel():
     from dihw.vehicle.quarter_car import compiled
     from dihw.vehicle.quarter_car.compiled import encode_case, stack_batches, variants
 
-    # designs of four variants, interleaved: each variant's indices, in batch order
+    # designs of four variants, interleaved: each variant's indices, in batch order; a group
+    # of passive designs only takes the law-free kernel, a group with any other law (here
+    # the table group, passive and free play) the kernel that decides each design's law
     parts = [
-        encode_case(LAYOUTS["table"], None, 0, 0),  # 2 designs: parallel, table
+        encode_case(LAYOUTS["table"], None, 0, 0),  # 2 designs: parallel, table, passive
         encode_case(LAYOUTS["series_inertial"], None, -1, 0),  # 2: inertial node
         encode_case(LAYOUTS["parallel"], make_controller("skyhook"), -1, 0),  # 2: plain
         encode_case(LAYOUTS["series_first_order"], None, -1, 0),  # 2: first-order node
-        encode_case(LAYOUTS["gear_table"], None, 0, 0),  # 1: gear, table
+        encode_case(LAYOUTS["gear_table"], make_controller("free_play_inerter"), 0, 0),  # 1
     ]
     groups = variants(stack_batches(parts))
     assert list(groups) == [
-        (0, True, False),
-        (2, False, False),
-        (0, False, False),
-        (1, False, False),
+        (0, True, False, True),
+        (2, False, False, False),
+        (0, False, False, True),
+        (1, False, False, False),
     ]
-    np.testing.assert_array_equal(groups[(0, True, False)], [0, 1, 8])
-    np.testing.assert_array_equal(groups[(2, False, False)], [2, 3])
-    np.testing.assert_array_equal(groups[(0, False, False)], [4, 5])
-    np.testing.assert_array_equal(groups[(1, False, False)], [6, 7])
+    np.testing.assert_array_equal(groups[(0, True, False, True)], [0, 1, 8])
+    np.testing.assert_array_equal(groups[(2, False, False, False)], [2, 3])
+    np.testing.assert_array_equal(groups[(0, False, False, True)], [4, 5])
+    np.testing.assert_array_equal(groups[(1, False, False, False)], [6, 7])
     # numba keys a closure's disk-cache entries by its cell contents (with its bytecode and
     # signature): distinct contents per variant keep one variant's code from serving another
-    keys = [(k, t, c) for k in (0, 1, 2) for t in (False, True) for c in (False, True)]
+    flags = (False, True)
+    keys = [(k, t, c, w) for k in (0, 1, 2) for t in flags for c in flags for w in flags]
     cells = []
     for key in keys:
         kernel = compiled.variant_kernel(*key)
         assert kernel is compiled.variant_kernel(*key)  # built once
         code = kernel.py_func.__code__
         closure = dict(zip(code.co_freevars, kernel.py_func.__closure__, strict=True))
-        cell = tuple(closure[name].cell_contents for name in ("kind", "use_table", "use_coil"))
+        names = ("kind", "use_table", "use_coil", "use_law")
+        cell = tuple(closure[name].cell_contents for name in names)
         assert cell == key
         # nothing else hashed in but the engines' source fingerprint (compiled_cache)
-        assert set(closure) == {"kind", "use_table", "use_coil", "sources"}
+        assert set(closure) == {*names, "sources"}
         assert closure["sources"].cell_contents == ENGINE_FINGERPRINT
         cells.append(cell)
     assert len(set(cells)) == len(keys)
+
+
+def test_law_free_kernel_equals_the_law_kernel_on_passive_designs(monkeypatch):
+    # the law-free kernel holds the car's c, b and k_gr as the passive law's decide does:
+    # the same passive designs through both kernels give the same numbers, bit for bit
+    from dihw.vehicle.quarter_car import compiled
+
+    car = QuarterCar(b=[0.0, 6.0], c=[1500.0, 1200.0], gear=GearMechanism(k_gr=-2.0, m_gr=2.0))
+    cases = [QuarterCarCase(car, StepRoad()), QuarterCarCase(LAYOUTS["table"], BumpRoad())]
+    assert all(not key[3] for key in compiled.variants(compiled.encode_case(car, None, -1, 0)))
+    law_free = simulate_cases(cases, duration=0.2)
+    grouped = compiled.variants
+    monkeypatch.setattr(
+        compiled, "variants", lambda b: {(*k[:3], True): v for k, v in grouped(b).items()}
+    )
+    decided = simulate_cases(cases, duration=0.2)
+    for a, b in zip(law_free, decided, strict=True):
+        for name in RECORDED:
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))

@@ -31,9 +31,10 @@ reference engine :func:`dihw.vehicle.quarter_car.simulate.simulate_quarter_car`
 The batch is flat: design ``d`` has its own car row, layout, table, law,
 law parameters and road (an index into the stacked road heights), so
 designs of different layouts, laws and roads run in one call. The call splits the
-batch by variant (series-branch kind, table damper or not, coil or not: :func:`variants`)
-and runs each on a kernel specialised to it (the table lookup and the coil are compiled
-only into the variants that have them, and the layout branches are constants LLVM folds);
+batch by variant (series-branch kind, table damper or not, coil or not, and whether any
+design of the group has a law other than passive: :func:`variants`) and runs each on a
+kernel specialised to it (the table lookup, the coil and the law's decide are compiled only
+into the variants that have them, and only the variant's layout derivative is typed);
 a variant's kernel is compiled the first time a batch holds it, and cached on disk
 (``cache=True``), so a process compiles only what it runs. Large groups run on threads
 over designs (the kernels release the GIL).
@@ -395,30 +396,36 @@ def run_compiled(
     return hist, sums, finite, coil_hist
 
 
-def variants(batch: CompiledBatch) -> dict[tuple[int, bool, bool], np.ndarray]:
+def variants(batch: CompiledBatch) -> dict[tuple[int, bool, bool, bool], np.ndarray]:
     """The batch's designs grouped by variant, in order of first appearance.
 
     A variant is (series-branch kind: 0 none, 1 first order, 2 inertial; table damper;
-    coil-commanded law). Each has a kernel of its own, compiled (or loaded from numba's disk
+    coil-commanded law; a law other than passive in the group). Designs are grouped by the
+    first three; a group whose designs are all passive takes the law-free kernel (no
+    decide is called or compiled: the car's own c, b and k_gr hold), a group with any
+    other law the kernel that decides each design's law, so a group is never split by
+    law. Each variant has a kernel of its own, compiled (or loaded from numba's disk
     cache) the first time a batch holds one of its designs.
 
     Returns
     -------
     dict
-        (kind, table, coil) → the indices of its designs in the batch, ascending.
+        (kind, table, coil, law) → the indices of its designs in the batch, ascending.
     """
     keys = np.stack([batch.layout[:, 1], batch.table >= 0, batch.coil >= 0], axis=1)
     uniq, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    return {
-        (int(uniq[u, 0]), bool(uniq[u, 1]), bool(uniq[u, 2])): np.flatnonzero(inverse.ravel() == u)
-        for u in np.argsort(first)
-    }
+    out = {}
+    for u in np.argsort(first):
+        designs = np.flatnonzero(inverse.ravel() == u)
+        law = bool(np.any(batch.law[designs] != LAW_PASSIVE))
+        out[(int(uniq[u, 0]), bool(uniq[u, 1]), bool(uniq[u, 2]), law)] = designs
+    return out
 
 
-_VARIANT_KERNELS: dict[tuple[int, bool, bool], Any] = {}
+_VARIANT_KERNELS: dict[tuple[int, bool, bool, bool], Any] = {}
 
 
-def variant_kernel(kind: int, use_table: bool, use_coil: bool) -> Any:
+def variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool = True) -> Any:
     """The compiled kernel of one variant (see :func:`variants`), built on first use.
 
     numba compiles it, or loads it from its disk cache, on its first call. Each variant is
@@ -431,6 +438,9 @@ def variant_kernel(kind: int, use_table: bool, use_coil: bool) -> Any:
         Series branch: 0 none, 1 first-order node, 2 inertial node.
     use_table, use_coil : bool
         Table damper; coil-commanded law.
+    use_law : bool
+        Decide each design's law every step; False for a variant whose designs are all
+        passive (their law code is ignored: the car's c, b and k_gr hold).
 
     Returns
     -------
@@ -438,7 +448,7 @@ def variant_kernel(kind: int, use_table: bool, use_coil: bool) -> Any:
         ``kernel(designs, *arrays)``: simulates the batch's designs ``designs`` (indices),
         which must all be of this variant.
     """
-    key = (int(kind), bool(use_table), bool(use_coil))
+    key = (int(kind), bool(use_table), bool(use_coil), bool(use_law))
     if key not in _VARIANT_KERNELS:
         _VARIANT_KERNELS[key] = _make_variant_kernel(*key)
     return _VARIANT_KERNELS[key]
@@ -493,9 +503,12 @@ def _interp(x, v, f, lo, hi):
 
 
 @numba.njit(**_HELPER)
-def _step_terms(c, b, force, k_gr, cr, gear, inertial):
-    """The terms of the derivative that are constant over a step (the setting is held):
-    ρ, ρ²c, ρ²k, the mass matrix and, for an inertial node, its elimination factors."""
+def _step_terms(c, b, force, k_gr, cr, gear, first_order, inertial):
+    """The terms of the derivative that are constant over a step (the setting is held),
+    so that a stage evaluation divides nothing: ρ, ρ²c, ρ²k, the coefficients of
+    suspension_derivative's accelerations (the mass matrix's inverse applied to the body
+    and tyre forces), 1/(c1 + c2) for a first-order node and, for an inertial node, its
+    elimination factors and pivots' reciprocals, then the active force."""
     if gear:
         rho = k_gr / (k_gr - 1.0)
     else:
@@ -505,6 +518,7 @@ def _step_terms(c, b, force, k_gr, cr, gear, inertial):
     m12 = -b + m_gr * rho * (1.0 - rho)
     m22 = cr[1] + b + m_gr * ((1.0 - rho) * (1.0 - rho))
     det = m11 * m22 - m12 * m12
+    inv_c = 1.0 / (cr[9] + cr[12]) if first_order else 0.0
     # the 3×3 mass matrix of an inertial node is symmetric positive definite, so
     # elimination without pivoting is stable; it differs from LAPACK's pivoted solve by
     # rounding only
@@ -520,19 +534,21 @@ def _step_terms(c, b, force, k_gr, cr, gear, inertial):
         a22 -= l2 * a02
         l3 = a12 / a11
         a22 -= l3 * a12
+        a00, a11, a22 = 1.0 / a00, 1.0 / a11, 1.0 / a22
     return (
         rho,
         rho * rho * c,
         rho * rho * cr[2],
-        m11,
-        m12,
-        m22,
-        det,
-        a00,
+        (m22 + m12) / det,
+        m12 / det,
+        m11 / det,
+        (m11 + m12) / det,
+        inv_c,
         a01,
         a02,
-        a11,
         a12,
+        a00,
+        a11,
         a22,
         l1,
         l2,
@@ -548,31 +564,59 @@ def _step_terms(c, b, force, k_gr, cr, gear, inertial):
 # general kernel's, they keep both branches).
 
 
-def _damper(v_r, m, use_table, tv, tf, ts, lo, hi, e, j):
+def _damper(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
     """(main damper force N, table index) at the strut speed ``v_r`` (m/s), the setting's
     ρ²c v_r or ρ f(ρ v_r) of the table (compiled by its overload)."""
     raise NotImplementedError("compiled only")
 
 
 @overload(_damper, prefer_literal=True)
-def _damper_overload(v_r, m, use_table, tv, tf, ts, lo, hi, e, j):
-    def linear(v_r, m, use_table, tv, tf, ts, lo, hi, e, j):
+def _damper_overload(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
+    def linear(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
         return m[1] * v_r, j
 
-    def table(v_r, m, use_table, tv, tf, ts, lo, hi, e, j):
+    def table(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
+        # without a gear ρ = 1 and the products by ρ are exact: selects keep them off the
+        # stage's critical path (the same numbers)
         rho = m[0]
-        fv, j = table_force(rho * v_r, tv, tf, ts, lo, hi, e, j)
-        return rho * fv, j
+        fv, j = table_force(rho * v_r if gear else v_r, tv, tf, ts, lo, hi, e, j)
+        return (rho * fv if gear else fv), j
 
-    def either(v_r, m, use_table, tv, tf, ts, lo, hi, e, j):
+    def either(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
         # the literal-switch overloads, chosen per design at run time
         if use_table:
-            return _damper(v_r, m, True, tv, tf, ts, lo, hi, e, j)
-        return _damper(v_r, m, False, tv, tf, ts, lo, hi, e, j)
+            return _damper(v_r, m, True, gear, tv, tf, ts, lo, hi, e, j)
+        return _damper(v_r, m, False, gear, tv, tf, ts, lo, hi, e, j)
 
     if isinstance(use_table, types.BooleanLiteral):
         return table if use_table.literal_value else linear
     return either
+
+
+def _law(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+    """(c N·s/m, b kg, force N, k_gr) of the design's law for the step: the law's decide
+    (:func:`~dihw.vehicle.compiled_laws.decide_state`), or, in a variant whose designs are
+    all passive, the car's own c, b and k_gr, as the passive law decides them (compiled by
+    its overload)."""
+    raise NotImplementedError("compiled only")
+
+
+@overload(_law, prefer_literal=True)
+def _law_overload(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+    def passive(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+        return car[3], car[5], 0.0, car[7]
+
+    def decide(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+        # the rows as tuples: the decide, a call of its own, then takes them in registers,
+        # without the reference counting of array arguments (measured 1.2–2× faster)
+        pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
+        pt = (*pt, p[12], p[13])
+        ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
+        return decide_state(law, pt, ct, z_s, z_u, v_s, v_u, zg, as_prev, au_prev)
+
+    if isinstance(use_law, types.BooleanLiteral) and not use_law.literal_value:
+        return passive
+    return decide  # the general kernel decides every design's law
 
 
 def _coil(use_coil, c, x, i_coil, energy, cp, cm, map_head, map_off, map_data):
@@ -606,52 +650,71 @@ def _coil_overload(use_coil, c, x, i_coil, energy, cp, cm, map_head, map_off, ma
     return either
 
 
-@numba.njit(**_HELPER)
-def _rhs(x, zg, m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j):
+def _rhs(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
     """(dx/dt, table index) at state ``x`` (a 6-tuple; rows 4–5 unused without a node):
-    suspension_derivative for one design, with the step terms ``m`` of :func:`_step_terms`."""
+    suspension_derivative for one design, with the step terms ``m`` of :func:`_step_terms`
+    (compiled by its overload: a variant types only its own layout's derivative)."""
+    raise NotImplementedError("compiled only")
+
+
+@overload(_rhs, prefer_literal=True)
+def _rhs_overload(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
+    def either(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
+        if kind == 0:
+            return _rhs(x, zg, m, cr, 0, use_table, gear, tv, tf, ts, lo, hi, e, j)
+        if kind == 1:
+            return _rhs(x, zg, m, cr, 1, use_table, gear, tv, tf, ts, lo, hi, e, j)
+        return _rhs(x, zg, m, cr, 2, use_table, gear, tv, tf, ts, lo, hi, e, j)
+
+    if isinstance(kind, types.IntegerLiteral):
+        # the layouts' derivatives, each compiled as this overload's implementation
+        return (_rhs_plain, _rhs_first_order, _rhs_inertial)[kind.literal_value]
+    return either
+
+
+def _rhs_plain(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
+    # no series branch: the body force is the main strut's
     z_s, z_u, v_s, v_u = x[0], x[1], x[2], x[3]
-    z_r = z_u - z_s
-    v_r = v_u - v_s
-    damper, j = _damper(v_r, m, use_table, tv, tf, ts, lo, hi, e, j)
-    f_main = m[2] * z_r + damper + m[16]
+    damper, j = _damper(v_u - v_s, m, use_table, gear, tv, tf, ts, lo, hi, e, j)
+    f_main = (m[2] * (z_u - z_s) + m[17]) + damper
+    f_tyre = cr[4] * (zg - z_u)
+    acc_s = m[3] * f_main - m[4] * f_tyre
+    acc_u = m[5] * f_tyre - m[6] * f_main
+    return (v_s, v_u, acc_s, acc_u, 0.0, 0.0), j
+
+
+def _rhs_first_order(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
+    # a first-order series node y: its rate, then the body force through the branch
+    z_s, z_u, v_s, v_u, y = x[0], x[1], x[2], x[3], x[4]
+    damper, j = _damper(v_u - v_s, m, use_table, gear, tv, tf, ts, lo, hi, e, j)
+    f_main = (m[2] * (z_u - z_s) + m[17]) + damper
     f_tyre = cr[4] * (zg - z_u)
     k1, c1, k2, c2 = cr[8], cr[9], cr[11], cr[12]
-    if kind == 0:
-        f_wheel = f_tyre - f_main
-        return (
-            v_s,
-            v_u,
-            (m[5] * f_main - m[4] * f_wheel) / m[6],
-            (m[3] * f_wheel - m[4] * f_main) / m[6],
-            0.0,
-            0.0,
-        ), j
-    if kind == 1:
-        y = x[4]
-        y_dot = (k1 * (z_u - y) + c1 * v_u - k2 * (y - z_s) + c2 * v_s) / (c1 + c2)
-        f_body = f_main + k2 * (y - z_s) + c2 * (y_dot - v_s)
-        f_wheel = f_tyre - f_body
-        return (
-            v_s,
-            v_u,
-            (m[5] * f_body - m[4] * f_wheel) / m[6],
-            (m[3] * f_wheel - m[4] * f_body) / m[6],
-            y_dot,
-            0.0,
-        ), j
-    y, v_y = x[4], x[5]
+    y_dot = (k1 * (z_u - y) + c1 * v_u - k2 * (y - z_s) + c2 * v_s) * m[7]
+    f_body = f_main + k2 * (y - z_s) + c2 * (y_dot - v_s)
+    acc_s = m[3] * f_body - m[4] * f_tyre
+    acc_u = m[5] * f_tyre - m[6] * f_body
+    return (v_s, v_u, acc_s, acc_u, y_dot, 0.0), j
+
+
+def _rhs_inertial(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
+    # an inertial series node (y, ẏ): the 3×3 mass matrix solved by the step's elimination
+    z_s, z_u, v_s, v_u, y, v_y = x[0], x[1], x[2], x[3], x[4], x[5]
+    damper, j = _damper(v_u - v_s, m, use_table, gear, tv, tf, ts, lo, hi, e, j)
+    f_main = (m[2] * (z_u - z_s) + m[17]) + damper
+    f_tyre = cr[4] * (zg - z_u)
+    k1, c1, k2, c2 = cr[8], cr[9], cr[11], cr[12]
     f1 = k1 * (z_u - y) + c1 * (v_u - v_y)
     f2 = k2 * (y - z_s) + c2 * (v_y - v_s)
     r0 = f_main + f2
     r1 = f_tyre - f_main - f1
     r2 = f1 - f2
-    r1 -= m[13] * r0
-    r2 -= m[14] * r0
-    r2 -= m[15] * r1
-    acc2 = r2 / m[12]
-    acc1 = (r1 - m[11] * acc2) / m[10]
-    acc0 = (r0 - m[8] * acc1 - m[9] * acc2) / m[7]
+    r1 -= m[14] * r0
+    r2 -= m[15] * r0
+    r2 -= m[16] * r1
+    acc2 = r2 * m[13]
+    acc1 = (r1 - m[10] * acc2) * m[12]
+    acc0 = (r0 - m[8] * acc1 - m[9] * acc2) * m[11]
     return (v_s, v_u, acc0, acc1, v_y, acc2), j
 
 
@@ -816,14 +879,16 @@ def _design_loop(
     kind,
     use_table,
     use_coil,
+    use_law,
 ):
     """Simulate design ``d`` of the batch; write its histories and sums.
 
-    ``kind`` (the series branch: 0 none, 1 first order, 2 inertial), ``use_table`` and
-    ``use_coil`` are the design's variant. A variant kernel passes them as compile-time
-    constants (numba literals), so numba prunes the other variants' branches from this
-    loop and from :func:`_rhs` before typing them; the general kernel passes them as
-    values read from the batch.
+    ``kind`` (the series branch: 0 none, 1 first order, 2 inertial), ``use_table``,
+    ``use_coil`` and ``use_law`` are the design's variant. A variant kernel passes them as
+    compile-time constants (numba literals), so numba's literal overloads (:func:`_rhs`,
+    :func:`_damper`, :func:`_coil`, :func:`_law`) hand it only the variant's own branches
+    to type; the general kernel passes them as values read from the batch (and decides
+    every design's law).
 
     The state and the six stage derivatives are tuples (registers, no arrays), the
     terms constant over a step are computed once per step, and the stage-0 derivative
@@ -865,7 +930,7 @@ def _design_loop(
     energy = 0.0
     for i in range(n_t):
         zg = z_grid[r, i]
-        c, b, force, k_gr = decide_state(lw, lp, cr, x[0], x[1], x[2], x[3], zg, as_prev, au_prev)
+        c, b, force, k_gr = _law(use_law, lw, lp, cr, x[0], x[1], x[2], x[3], zg, as_prev, au_prev)
         c, i_coil, energy, i_mean, cmd = _coil(
             use_coil, c, x, i_coil, energy, cp, cm, map_head, map_off, map_data
         )
@@ -873,8 +938,8 @@ def _design_loop(
             coil_hist[0, i, d] = i_mean
             coil_hist[1, i, d] = cmd
         # a run-time flag, not the literal kind: one compiled copy serves every variant
-        m = _step_terms(c, b, force, k_gr, cr, gear, kind == 2)
-        dx, j = _rhs(x, zg, m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+        m = _step_terms(c, b, force, k_gr, cr, gear, kind == 1, kind == 2)
+        dx, j = _rhs(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         as_prev = dx[2]
         au_prev = dx[3]
         if record:
@@ -903,17 +968,17 @@ def _design_loop(
         k0 = dx
         z0 = z_stage[r, i, 0]
         if z0 != zg:
-            k0, j = _rhs(x, z0, m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+            k0, j = _rhs(x, z0, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         xs = _axpy(x, a10, k0)
-        k1, j = _rhs(xs, z_stage[r, i, 1], m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+        k1, j = _rhs(xs, z_stage[r, i, 1], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         xs = _axpy(_axpy(x, a20, k0), a21, k1)
-        k2, j = _rhs(xs, z_stage[r, i, 2], m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+        k2, j = _rhs(xs, z_stage[r, i, 2], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         xs = _axpy(_axpy(_axpy(x, a30, k0), a31, k1), a32, k2)
-        k3, j = _rhs(xs, z_stage[r, i, 3], m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+        k3, j = _rhs(xs, z_stage[r, i, 3], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         xs = _axpy(_axpy(_axpy(_axpy(x, a40, k0), a41, k1), a42, k2), a43, k3)
-        k4, j = _rhs(xs, z_stage[r, i, 4], m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+        k4, j = _rhs(xs, z_stage[r, i, 4], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         xs = _axpy(_axpy(_axpy(_axpy(_axpy(x, a50, k0), a51, k1), a52, k2), a53, k3), a54, k4)
-        k5, j = _rhs(xs, z_stage[r, i, 5], m, cr, kind, use_table, tv, tf, ts, lo, hi, e, j)
+        k5, j = _rhs(xs, z_stage[r, i, 5], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         # DP5's b_1 is 0; the reference skips it too
         x = _axpy(_axpy(_axpy(_axpy(_axpy(x, b0, k0), b2, k2), b3, k3), b4, k4), b5, k5)
     sums[d, 0] = s_acc
@@ -993,18 +1058,19 @@ def _kernel_general(
             layout[d, 1],
             table[d] >= 0,
             coil[d] >= 0,
+            True,
         )
 
 
-def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool):
+def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool):
     """The kernel of one variant: :func:`_design_loop` with the variant as constants.
 
-    The closure's cell contents (``kind``, ``use_table``, ``use_coil``) are compile-time
-    constants to numba, which passes them on as literals, and numba's disk cache keys a
-    closure's entries by a hash of its cell contents as well as its bytecode and signature,
-    so each variant is compiled once, cached apart and never served for another. The cells
-    also hold the engines' source fingerprint (``sources``), so code compiled from other
-    sources of the laws or tables it calls is never served either
+    The closure's cell contents (``kind``, ``use_table``, ``use_coil``, ``use_law``) are
+    compile-time constants to numba, which passes them on as literals, and numba's disk
+    cache keys a closure's entries by a hash of its cell contents as well as its bytecode
+    and signature, so each variant is compiled once, cached apart and never served for
+    another. The cells also hold the engines' source fingerprint (``sources``), so code
+    compiled from other sources of the laws or tables it calls is never served either
     (:mod:`dihw.vehicle.compiled_cache`).
     """
     sources = ENGINE_FINGERPRINT
@@ -1071,6 +1137,7 @@ def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool):
                 kind,
                 use_table,
                 use_coil,
+                use_law,
             )
 
     return variant_kernel

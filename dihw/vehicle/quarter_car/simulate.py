@@ -140,9 +140,12 @@ def suspension_derivative(p: CarArrays, x: np.ndarray, z_g: np.ndarray, s: Setti
         damper = rho * rho * s.c * v_r
     else:
         damper = rho * p.curve(rho * v_r)
-    f_main = rho * rho * p.k * z_r + damper
+    # the spring and active force first, then the damper (whose table lookup takes longest
+    # in the compiled engine, which repeats these operations in this order)
+    f_main = rho * rho * p.k * z_r
     if s.force is not None:
         f_main = f_main + s.force
+    f_main = f_main + damper
     m11 = p.m_s + b + p.m_gr * rho * rho
     m12 = -b + p.m_gr * rho * (1.0 - rho)
     m22 = p.m_u + b + p.m_gr * (1.0 - rho) ** 2
@@ -157,13 +160,15 @@ def suspension_derivative(p: CarArrays, x: np.ndarray, z_g: np.ndarray, s: Setti
             y = x[4]
             y_dot = (
                 br["k1"] * (z_u - y) + br["c1"] * v_u - br["k2"] * (y - z_s) + br["c2"] * v_s
-            ) / (br["c1"] + br["c2"])
+            ) * (1.0 / (br["c1"] + br["c2"]))
             f_body = f_main + br["k2"] * (y - z_s) + br["c2"] * (y_dot - v_s)
             out[4] = y_dot
-        f_wheel = f_tyre - f_body
+        # the 2×2 mass matrix's inverse applied to the body force and the tyre force (the
+        # wheel's force is f_tyre − f_body): coefficients constant over a step, so the
+        # compiled engine computes them once a step and a stage divides nothing
         det = m11 * m22 - m12 * m12
-        out[2] = (m22 * f_body - m12 * f_wheel) / det
-        out[3] = (m11 * f_wheel - m12 * f_body) / det
+        out[2] = ((m22 + m12) / det) * f_body - (m12 / det) * f_tyre
+        out[3] = (m11 / det) * f_tyre - ((m11 + m12) / det) * f_body
         return out
     y, v_y = x[4], x[5]
     f1 = br["k1"] * (z_u - y) + br["c1"] * (v_u - v_y)
