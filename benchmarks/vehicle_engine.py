@@ -3,8 +3,9 @@
 Measured (5 s at 1 ms, fixed-step DP5, the study's settings):
 
 0. the quarter-car kernels alone (the road sampled beforehand), each variant's own kernel
-   (``run_compiled``, the default) against the general kernel that reads the variant per
-   design (``specialise=False``, the engine before the variant kernels) in the same
+   (``run_compiled``, the default; passive designs on the law-free variant) against the
+   general kernel that reads the variant per design and decides every law
+   (``specialise=False``, the engine before the variant kernels) in the same
    process: CPU time per simulation serially, whether the two give the same sums bit for
    bit, the threaded batch rate of 1 000 designs, and the first call in a new process with
    an empty numba cache on each;
@@ -16,7 +17,7 @@ Measured (5 s at 1 ms, fixed-step DP5, the study's settings):
    reference loop;
 3. one quarter-car simulation with histories, after warm-up, compiled against reference;
 4. the first call in a new process with an empty numba cache, against the same call
-   with the cache filled;
+   with the cache filled: a passive car (the issue's case) and a car under a law;
 5. coil-commanded laws (:class:`~dihw.vehicle.coil_driver.CoilControlled`, the setting of
    ``vehicle_coil_lag.py``: skyhook 900/1500 N·s/m through a coil of R = 87.6 Ω, L/R = 12 ms,
    200 V, 2 A, ISO class A at 20 m/s): one simulation with histories, compiled against
@@ -29,6 +30,7 @@ Run from the repository root (numbers in benchmarks/README.md)::
 
     python benchmarks/vehicle_engine.py          # all
     python benchmarks/vehicle_engine.py kernels  # 0. only
+    python benchmarks/vehicle_engine.py first    # 4. only
     python benchmarks/vehicle_engine.py coil     # 5. only
 """
 
@@ -120,15 +122,18 @@ def _cpu(fn, repeat: int = 3) -> float:
     return best
 
 
-KERNEL_ROWS = [  # (law, damper, layout)
+KERNEL_ROWS = [  # (law, damper, layout); passive rows run the law-free variant kernel
     ("passive", "table", "parallel"),
     ("passive", "linear", "parallel"),
     ("skyhook", "table", "parallel"),
     ("skyhook", "linear", "parallel"),
     ("free_play_inerter", "table", "parallel"),
+    ("switchable_inerter", "table", "parallel"),
     ("lqr_semiactive", "table", "parallel"),
     ("case7", "linear", "series, inertial node"),
 ]
+#: The threaded batch rows (law, damper): the laws on a table damper are the goal's case.
+BATCH_ROWS = [("passive", "table"), ("passive", "linear"), ("switchable_inerter", "table")]
 
 
 def _kernel_car(n: int, damper: str, layout: str) -> QuarterCar:
@@ -161,11 +166,10 @@ def kernels(n_serial: int = 40, n_batch: int = 1000) -> None:
         same = "bit-identical" if np.array_equal(sums[False], sums[True]) else "DIFFERENT"
         print(f"   {law:<20}{damper:<8}{layout:<24}{g:9.2f}{v:9.2f}{g / v:6.1f}x  {same}")
     print(
-        f"   threaded batch of {n_batch} ({numba.config.NUMBA_NUM_THREADS} "
-        "threads), passive, kernel only:"
+        f"   threaded batch of {n_batch} ({numba.config.NUMBA_NUM_THREADS} threads), kernel only:"
     )
-    for damper in ("table", "linear"):
-        args = _kernel_inputs(_kernel_car(n_batch, damper, "parallel"), "passive")
+    for law, damper in BATCH_ROWS:
+        args = _kernel_inputs(_kernel_car(n_batch, damper, "parallel"), law)
         out = []
         for spec in (False, True):
             compiled.run_compiled(*args, record=False, specialise=spec)
@@ -175,8 +179,8 @@ def kernels(n_serial: int = 40, n_batch: int = 1000) -> None:
             out.append((n_batch / wall, 1e3 * cpu / n_batch))
         (gr, gc), (vr, vc) = out
         print(
-            f"   {damper:<8} general {gr:6.0f} sims/s ({gc:.2f} CPU ms each), variant "
-            f"{vr:6.0f} sims/s ({vc:.2f} CPU ms each): {vr / gr:.1f}x"
+            f"   {law:<20}{damper:<8} general {gr:6.0f} sims/s ({gc:.2f} CPU ms each), "
+            f"variant {vr:6.0f} sims/s ({vc:.2f} CPU ms each): {vr / gr:.1f}x"
         )
     cold = {spec: _first_call_times(FIRST_CALL_KERNEL.format(spec=spec)) for spec in (0, 1)}
     print(
@@ -301,33 +305,27 @@ def one_simulation() -> None:
 
 FIRST_CALL = """
 import time
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 from dihw.vehicle.quarter_car.model import QuarterCar
 from dihw.vehicle.quarter_car.simulate import simulate_quarter_car
 from dihw.vehicle.roads import StepRoad
-simulate_quarter_car(QuarterCar(b=10.0), StepRoad())
-print(time.perf_counter() - t0)
+{law_import}
+simulate_quarter_car(QuarterCar(b=10.0), StepRoad(){law})
+print(time.perf_counter() - t0, time.process_time() - c0)
 """
 
 
-def first_call() -> None:
-    with tempfile.TemporaryDirectory() as cache:
-        env = os.environ | {"NUMBA_CACHE_DIR": cache}
-        times = [
-            float(
-                subprocess.run(
-                    [sys.executable, "-c", FIRST_CALL],
-                    env=env,
-                    capture_output=True,
-                    text=True,
-                    check=True,
-                ).stdout
-            )
-            for _ in range(2)
-        ]
+def first_call(controlled: bool = False) -> None:
+    """The issue's first call (a passive car: the law-free kernel), or with a law (the
+    switchable inerter: the kernel that decides a law), in a new process."""
+    law_import = "from dihw.vehicle.controllers import SwitchableInerter" if controlled else ""
+    law = ", controller=SwitchableInerter(b_on=10.0)" if controlled else ""
+    (w0, c0), (w1, c1) = _first_call_times(FIRST_CALL.format(law_import=law_import, law=law))
+    what = "switchable-inerter law" if controlled else "passive car"
     print(
-        f"4. first call in a new process (imports + one simulation): cold numba cache "
-        f"{times[0]:.1f} s, filled cache {times[1]:.1f} s ({times[0] / times[1]:.1f}x)"
+        f"4. first call in a new process (imports + one simulation, {what}): cold numba "
+        f"cache {w0:.1f} s ({c0:.1f} s CPU), filled cache {w1:.1f} s ({c1:.1f} s CPU) "
+        f"({w0 / w1:.1f}x)"
     )
 
 
@@ -415,6 +413,10 @@ def coil_laws(n_tau: int = 100) -> None:
 
 def main() -> None:
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    if sys.argv[1:] == ["first"]:
+        first_call()
+        first_call(controlled=True)
+        return
     if sys.argv[1:] == ["coil"]:
         coil_laws()
         return
@@ -423,6 +425,7 @@ def main() -> None:
         return
     kernels()
     first_call()
+    first_call(controlled=True)
     one_simulation()
     quarter_car_batch()
     full_car_batch()

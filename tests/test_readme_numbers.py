@@ -771,21 +771,30 @@ VEHICLE: dict[str, Entry] = {
     "1e-9": Asserted("test_vehicle_compiled.py::_compare", "1e-9"),
     "2": Input("the 2-core machine"),
     "5 000": Input("the issue's aim, simulations/s"),
-    # issue 14's variant kernels (section 0 of vehicle_engine.py, load 2.4-3.5)
-    "2.4": Input("load average 2.4–3.5"),
-    "3.5": Input("load average 2.4–3.5"),
-    "0.6": Bench(_VEHICLE_ENGINE, "0.6–0.8 ms"),  # kernel CPU per simulation, linear
-    "0.8": Bench(_VEHICLE_ENGINE, "0.6–0.8 ms"),
-    "1.0": Bench(_VEHICLE_ENGINE, "1.0–1.3 ms"),  # the same with a table damper
-    "1.3": Bench(_VEHICLE_ENGINE, "1.0–1.3 ms"),
-    "1.8": Bench(_VEHICLE_ENGINE, "1.8×"),  # ratio to the general kernel; first call, filled
-    "3.6": Bench(_VEHICLE_ENGINE, "3.6×"),
-    "800": Bench(_VEHICLE_ENGINE, "800–1 000"),
-    "1 000": Bench(_VEHICLE_ENGINE, "800–1 000"),
+    # issue 14's variant kernels, law-free passive groups and division-free stages (section 0
+    # of vehicle_engine.py, load 1.7-2.0, and the same-process comparison with the kernel before)
+    "1.7": Bench(_VEHICLE_ENGINE, "load 1.7–2.0"),
+    "2.0": Bench(_VEHICLE_ENGINE, "load 1.7–2.0"),  # also the 2.00× of the comparison
+    "0.40": Bench(_VEHICLE_ENGINE, "0.69 / 0.40 ms"),  # kernel CPU per simulation, linear
+    "0.52": Bench(_VEHICLE_ENGINE, "0.80 / 0.52 ms"),
+    "0.69": Bench(_VEHICLE_ENGINE, "0.69 / 0.40 ms"),  # the same with a table damper
+    "0.84": Bench(_VEHICLE_ENGINE, "0.84 ms"),
+    "3.5": Bench(_VEHICLE_ENGINE, "3.5–3.7×"),  # ratio to the general kernel
+    "6.8": Bench(_VEHICLE_ENGINE, "6.8×"),
+    "1.4": Bench(_VEHICLE_ENGINE, "1.36×"),  # to the kernel before, 1.36-2.00x, rounded
+    "1 000": Bench(_VEHICLE_ENGINE, "threaded batch of 1 000"),
+    "6 748": Bench(_VEHICLE_ENGINE, "6 748"),
+    "2 386": Bench(_VEHICLE_ENGINE, "2 386"),
+    "2 089": Bench(_VEHICLE_ENGINE, "2 089"),
+    "0.42": Bench(_VEHICLE_ENGINE, "(0.42 ms)"),
+    "0.48": Bench(_VEHICLE_ENGINE, "(0.48 ms)"),
     "3.0": Bench(_VEHICLE_ENGINE, "3.0 ms"),  # one simulation with histories
     "1133": Bench(_VEHICLE_ENGINE, "1133×"),
-    "7.5": Bench(_VEHICLE_ENGINE, "7.5 s"),  # first call, empty cache, variant kernel
-    "16.6": Bench(_VEHICLE_ENGINE, "16.6 s"),  # the same, general kernel
+    "4.1": Bench(_VEHICLE_ENGINE, "4.1–5.5 s"),  # first call, empty cache, passive car
+    "5.5": Bench(_VEHICLE_ENGINE, "4.1–5.5 s"),
+    "9.7": Bench(_VEHICLE_ENGINE, "9.7 s (9.7 s)"),  # the same, general kernel
+    "4.9": Bench(_VEHICLE_ENGINE, "4.9"),  # first call under a law (section 4)
+    "6.0": Bench(_VEHICLE_ENGINE, "6.0 s (section 4)"),
     # the compiled full car, batch of 128 (benchmarks/vehicle_fullcar.py, against main's kernel)
     "128": Bench(_VEHICLE_FULLCAR, "batch of 128"),
     "1.5": Input("load average 1.5–3 of the full-car run; 1.5–3.7× main's kernel is Bench below"),

@@ -8,9 +8,11 @@ sample (m/s²) give the damping (N·s/m), inertance (kg), active force (N) and g
 ratio held over the step, as each law's ``decide`` in :mod:`dihw.vehicle.controllers`
 (the reference, which tests/test_vehicle_compiled.py holds the engines to at 1e-9).
 The compiled full car (:mod:`dihw.vehicle.full_car.compiled`) decides its corners
-with :func:`decide_law` inlined per corner; the quarter-car kernel calls
-:func:`decide_state`, the same branches compiled once as a function of their own (inlining
-them into both quarter-car kernels tripled their compile time, measured).
+with :func:`decide_law` inlined per corner; the quarter-car kernels of groups with a law
+call :func:`decide_state`, the same branches compiled once as a function of their own
+(inlining them into both quarter-car kernels tripled their compile time, measured), with
+the parameter and car rows as tuples; a group of passive designs runs on a law-free kernel
+that neither calls nor compiles it.
 """
 
 from __future__ import annotations
