@@ -57,20 +57,23 @@ def table_force(x, v, f, s, lo, hi, e, j):
     """(force N, segment) of the table ``v[lo:hi]``, ``f[lo:hi]`` of :func:`table_arrays` at
     strut velocity ``x`` (m/s), its slopes ``s`` and its row ``e`` of ends (8 values).
 
-    The segment j (v_j <= x < v_{j+1}) is hunted from the previous one ``j`` (the strut
-    speed moves little between stages: a comparison or two) and the force is np.interp's
-    s_j (x − v_j) + f_j, so the same number: at a knot x = v_j the product is an exact
-    zero, and the last knot's slope is 0, which gives its force as np.interp does.
-    np.interp's NaN guard is left out: with a finite table it acts only on a non-finite
-    velocity, a run that has already diverged. The ends are selects, not branches or early
-    returns, which measured 2–10 times slower in an inlined derivative.
+    The segment j (v_j <= x < v_{j+1}, clamped to the table) is hunted from the previous
+    one ``j`` (the strut speed moves little between stages: a comparison or two) and the
+    force is np.interp's s_j (x − v_j) + f_j, so the same number: at a knot x = v_j the
+    product is an exact zero, and the last knot's slope is 0, which gives its force as
+    np.interp does. np.interp's NaN guard is left out: with a finite table it acts only on a
+    non-finite velocity, a run that has already diverged. Beyond the extended table the end
+    slopes apply; those two cases are early returns (rarely taken branches), which measured
+    1.09–1.16× faster per quarter-car simulation than computing both ends and selecting
+    (same process, bit-identical sums, load 1.4; in an older, differently inlined
+    derivative selects had measured faster).
     """
-    xc = min(max(x, v[lo]), v[hi - 1])
-    while j < hi - 1 and v[j + 1] <= xc:
+    while j < hi - 1 and v[j + 1] <= x:
         j += 1
-    while j > lo and v[j] > xc:
+    while j > lo and v[j] > x:
         j -= 1
-    out = s[j] * (x - v[j]) + f[j]
-    out = e[6] + e[2] * (x - e[4]) if x < e[0] else out
-    out = e[7] + e[3] * (x - e[5]) if x > e[1] else out
-    return out, j
+    if x < e[0]:
+        return e[6] + e[2] * (x - e[4]), j
+    if x > e[1]:
+        return e[7] + e[3] * (x - e[5]), j
+    return s[j] * (x - v[j]) + f[j], j
