@@ -772,29 +772,27 @@ VEHICLE: dict[str, Entry] = {
     "2": Input("the 2-core machine"),
     "5 000": Input("the issue's aim, simulations/s"),
     # issue 14's variant kernels, law-free passive groups and division-free stages (section 0
-    # of vehicle_engine.py, load 1.7-2.0, and the same-process comparison with the kernel before)
-    "1.7": Bench(_VEHICLE_ENGINE, "load 1.7–2.0"),
-    "2.0": Bench(_VEHICLE_ENGINE, "load 1.7–2.0"),  # also the 2.00× of the comparison
-    "0.40": Bench(_VEHICLE_ENGINE, "0.69 / 0.40 ms"),  # kernel CPU per simulation, linear
-    "0.52": Bench(_VEHICLE_ENGINE, "0.80 / 0.52 ms"),
-    "0.69": Bench(_VEHICLE_ENGINE, "0.69 / 0.40 ms"),  # the same with a table damper
-    "0.84": Bench(_VEHICLE_ENGINE, "0.84 ms"),
-    "3.5": Bench(_VEHICLE_ENGINE, "3.5–3.7×"),  # ratio to the general kernel
-    "6.8": Bench(_VEHICLE_ENGINE, "6.8×"),
-    "1.4": Bench(_VEHICLE_ENGINE, "1.36×"),  # to the kernel before, 1.36-2.00x, rounded
-    "1 000": Bench(_VEHICLE_ENGINE, "threaded batch of 1 000"),
-    "6 748": Bench(_VEHICLE_ENGINE, "6 748"),
-    "2 386": Bench(_VEHICLE_ENGINE, "2 386"),
-    "2 089": Bench(_VEHICLE_ENGINE, "2 089"),
-    "0.42": Bench(_VEHICLE_ENGINE, "(0.42 ms)"),
-    "0.48": Bench(_VEHICLE_ENGINE, "(0.48 ms)"),
+    # of vehicle_engine.py, load 1.7-2.1, and the same-process comparison with the kernel before)
+    "1.7": Bench(_VEHICLE_ENGINE, "load 1.7–2.1"),
+    "2.1": Bench(_VEHICLE_ENGINE, "load 1.7–2.1"),
+    "0.30": Bench(_VEHICLE_ENGINE, "0.36 / 0.30 ms"),  # kernel CPU per simulation, linear
+    "0.36": Bench(_VEHICLE_ENGINE, "0.36 / 0.30 ms"),  # passive with a table; skyhook linear
+    "0.44": Bench(_VEHICLE_ENGINE, "0.44 ms each"),  # laws with a table
+    "6.7": Bench(_VEHICLE_ENGINE, "6.7–6.8×"),  # ratio to the general kernel
+    "9.8": Bench(_VEHICLE_ENGINE, "9.8×"),
+    "1.57": Bench(_VEHICLE_ENGINE, "1.57×"),  # to the kernel before, same process
+    "2.14": Bench(_VEHICLE_ENGINE, "2.14×"),
+    "5 600": Bench(_VEHICLE_ENGINE, "~5 600/s"),  # estimates from CPU time, two idle cores
+    "4 500": Bench(_VEHICLE_ENGINE, "~4 500–4 800/s"),
+    "4 800": Bench(_VEHICLE_ENGINE, "~4 500–4 800/s"),
+    "3 338": Bench(_VEHICLE_ENGINE, "3 338"),  # threaded batch of 1 000 on the shared machine
+    "2 689": Bench(_VEHICLE_ENGINE, "2 689"),
     "3.0": Bench(_VEHICLE_ENGINE, "3.0 ms"),  # one simulation with histories
     "1133": Bench(_VEHICLE_ENGINE, "1133×"),
-    "4.1": Bench(_VEHICLE_ENGINE, "4.1–5.5 s"),  # first call, empty cache, passive car
-    "5.5": Bench(_VEHICLE_ENGINE, "4.1–5.5 s"),
-    "9.7": Bench(_VEHICLE_ENGINE, "9.7 s (9.7 s)"),  # the same, general kernel
-    "4.9": Bench(_VEHICLE_ENGINE, "4.9"),  # first call under a law (section 4)
-    "6.0": Bench(_VEHICLE_ENGINE, "6.0 s (section 4)"),
+    "3.2": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),  # first call, empty cache, passive car
+    "5.5": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),
+    "8.5": Bench(_VEHICLE_ENGINE, "8.5 s (8.5 s)"),  # the same, general kernel
+    "6.0": Bench(_VEHICLE_ENGINE, "4.7, 4.9 and 6.0 s"),  # first call under a law (4.7: full car)
     # the compiled full car, batch of 128 (benchmarks/vehicle_fullcar.py, against main's kernel)
     "128": Bench(_VEHICLE_FULLCAR, "batch of 128"),
     "1.5": Input("load average 1.5–3 of the full-car run; 1.5–3.7× main's kernel is Bench below"),
