@@ -792,7 +792,7 @@ VEHICLE: dict[str, Entry] = {
     "3.2": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),  # first call, empty cache, passive car
     "5.5": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),
     "8.5": Bench(_VEHICLE_ENGINE, "8.5 s (8.5 s)"),  # the same, general kernel
-    "6.0": Bench(_VEHICLE_ENGINE, "4.7, 4.9 and 6.0 s"),  # first call under a law (4.7: full car)
+    "6.8": Bench(_VEHICLE_ENGINE, "6.8 s wall"),  # first call under a law, 4.7-6.8 (4.7: full car)
     # the compiled full car, batch of 128 (benchmarks/vehicle_fullcar.py, against main's kernel)
     "128": Bench(_VEHICLE_FULLCAR, "batch of 128"),
     "1.5": Input("load average 1.5–3 of the full-car run; 1.5–3.7× main's kernel is Bench below"),
