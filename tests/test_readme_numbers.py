@@ -771,21 +771,28 @@ VEHICLE: dict[str, Entry] = {
     "1e-9": Asserted("test_vehicle_compiled.py::_compare", "1e-9"),
     "2": Input("the 2-core machine"),
     "5 000": Input("the issue's aim, simulations/s"),
-    # issue 14's variant kernels (section 0 of vehicle_engine.py, load 2.4-3.5)
-    "2.4": Input("load average 2.4–3.5"),
-    "3.5": Input("load average 2.4–3.5"),
-    "0.6": Bench(_VEHICLE_ENGINE, "0.6–0.8 ms"),  # kernel CPU per simulation, linear
-    "0.8": Bench(_VEHICLE_ENGINE, "0.6–0.8 ms"),
-    "1.0": Bench(_VEHICLE_ENGINE, "1.0–1.3 ms"),  # the same with a table damper
-    "1.3": Bench(_VEHICLE_ENGINE, "1.0–1.3 ms"),
-    "1.8": Bench(_VEHICLE_ENGINE, "1.8×"),  # ratio to the general kernel; first call, filled
-    "3.6": Bench(_VEHICLE_ENGINE, "3.6×"),
-    "800": Bench(_VEHICLE_ENGINE, "800–1 000"),
-    "1 000": Bench(_VEHICLE_ENGINE, "800–1 000"),
+    # issue 14's variant kernels, law-free passive groups and division-free stages (section 0
+    # of vehicle_engine.py, load 1.7-2.1, and the same-process comparison with the kernel before)
+    "1.7": Bench(_VEHICLE_ENGINE, "load 1.7–2.1"),
+    "2.1": Bench(_VEHICLE_ENGINE, "load 1.7–2.1"),
+    "0.30": Bench(_VEHICLE_ENGINE, "0.36 / 0.30 ms"),  # kernel CPU per simulation, linear
+    "0.36": Bench(_VEHICLE_ENGINE, "0.36 / 0.30 ms"),  # passive with a table; skyhook linear
+    "0.44": Bench(_VEHICLE_ENGINE, "0.44 ms each"),  # laws with a table
+    "6.7": Bench(_VEHICLE_ENGINE, "6.7–6.8×"),  # ratio to the general kernel
+    "9.8": Bench(_VEHICLE_ENGINE, "9.8×"),
+    "1.57": Bench(_VEHICLE_ENGINE, "1.57×"),  # to the kernel before, same process
+    "2.14": Bench(_VEHICLE_ENGINE, "2.14×"),
+    "5 600": Bench(_VEHICLE_ENGINE, "~5 600/s"),  # estimates from CPU time, two idle cores
+    "4 500": Bench(_VEHICLE_ENGINE, "~4 500–4 800/s"),
+    "4 800": Bench(_VEHICLE_ENGINE, "~4 500–4 800/s"),
+    "3 338": Bench(_VEHICLE_ENGINE, "3 338"),  # threaded batch of 1 000 on the shared machine
+    "2 689": Bench(_VEHICLE_ENGINE, "2 689"),
     "3.0": Bench(_VEHICLE_ENGINE, "3.0 ms"),  # one simulation with histories
     "1133": Bench(_VEHICLE_ENGINE, "1133×"),
-    "7.5": Bench(_VEHICLE_ENGINE, "7.5 s"),  # first call, empty cache, variant kernel
-    "16.6": Bench(_VEHICLE_ENGINE, "16.6 s"),  # the same, general kernel
+    "3.2": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),  # first call, empty cache, passive car
+    "5.5": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),
+    "8.5": Bench(_VEHICLE_ENGINE, "8.5 s (8.5 s)"),  # the same, general kernel
+    "6.8": Bench(_VEHICLE_ENGINE, "6.8 s wall"),  # first call under a law, 4.7-6.8 (4.7: full car)
     # the compiled full car, batch of 128 (benchmarks/vehicle_fullcar.py, against main's kernel)
     "128": Bench(_VEHICLE_FULLCAR, "batch of 128"),
     "1.5": Input("load average 1.5–3 of the full-car run; 1.5–3.7× main's kernel is Bench below"),
