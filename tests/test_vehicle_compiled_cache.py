@@ -98,3 +98,33 @@ def test_a_module_without_a_disk_cache_is_left_alone(tmp_path):
 
     module = types.ModuleType("plain")
     assert flush_if_sources_changed(module, 1) is False
+
+
+def test_a_kernel_serving_for_another_variant_is_caught_and_replaced(monkeypatch):
+    """numba's disk cache can serve one variant's machine code under another's key (its
+    index is rewritten without a lock by every process that saves to it); the kernels
+    report what they were compiled as, and the first call in a process checks it. Here
+    the table-damper variant's slot holds the linear-damper kernel, as a mis-served
+    entry would: the run warns, compiles the right kernel in memory and matches the
+    reference engine."""
+    import numpy as np
+    import pytest
+
+    from dihw.vehicle.damper_curve import ForceVelocityTable
+    from dihw.vehicle.quarter_car import compiled
+    from dihw.vehicle.quarter_car.model import QuarterCar
+    from dihw.vehicle.quarter_car.simulate import simulate_quarter_car
+    from dihw.vehicle.roads import StepRoad
+
+    v = np.linspace(0.0, 2.0, 9)
+    car = QuarterCar(b=10.0, damper_curve=ForceVelocityTable(v, 900.0 * v - 100.0 * v**2))
+    key = (0, True, False, False)  # no series branch, table damper, no coil, passive
+    wrong = compiled.variant_kernel(0, False, False, False)  # the linear damper's
+    monkeypatch.setitem(compiled._VARIANT_KERNELS, key, wrong)
+    monkeypatch.setattr(compiled, "_VERIFIED", set())
+    with pytest.warns(RuntimeWarning, match="served other code for the quarter-car kernel"):
+        got = simulate_quarter_car(car, StepRoad(), duration=0.3, engine="compiled")
+    assert compiled._VARIANT_KERNELS[key] is not wrong
+    ref = simulate_quarter_car(car, StepRoad(), duration=0.3, engine="reference")
+    assert np.max(np.abs(got.z_s - ref.z_s)) < 1e-9 * np.max(np.abs(ref.z_s))
+    assert np.max(np.abs(got.z_s)) > 0.05  # the step moved the body

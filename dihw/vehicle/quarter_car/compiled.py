@@ -390,7 +390,7 @@ def run_compiled(
         warnings.simplefilter("ignore", numba.NumbaWarning)
         if specialise:
             for key, designs in variants(batch).items():
-                _run_threaded(variant_kernel(*key), designs, args)
+                _run_threaded(_verified_kernel(key, args), designs, args)
         else:
             _run_threaded(_kernel_general, np.arange(n), args)
     return hist, sums, finite, coil_hist
@@ -452,6 +452,39 @@ def variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool = T
     if key not in _VARIANT_KERNELS:
         _VARIANT_KERNELS[key] = _make_variant_kernel(*key)
     return _VARIANT_KERNELS[key]
+
+
+_VERIFIED: set[tuple[int, bool, bool, bool]] = set()
+
+
+def _verified_kernel(key: tuple[int, bool, bool, bool], args: tuple) -> Any:
+    """The kernel of variant ``key``, checked to be that variant's code from these sources.
+
+    numba's disk cache can serve the wrong code: its index of a function is rewritten
+    without a lock by each process that saves an entry, so two processes compiling two
+    variants of one kernel at the same moment can leave one variant's key pointing at the
+    other's machine code (numba issue #10128 is the same race on another file). Every
+    variant kernel returns the variant and source fingerprint it was compiled with; the
+    first call in a process (on no designs) checks them, and a kernel that answers for
+    another is replaced by one compiled here, in memory, with a warning.
+    """
+    kernel = variant_kernel(*key)
+    if key in _VERIFIED:
+        return kernel
+    want = (ENGINE_FINGERPRINT, *key)
+    none = np.zeros(0, dtype=np.int64)
+    if tuple(kernel(none, *args)) != want:
+        warnings.warn(
+            f"numba's disk cache served other code for the quarter-car kernel {key} "
+            "(a concurrent compile or a stale entry); compiling it afresh in memory",
+            RuntimeWarning,
+            stacklevel=3,
+        )
+        kernel = _VARIANT_KERNELS[key] = _make_variant_kernel(*key, cache=False)
+        if tuple(kernel(none, *args)) != want:  # pragma: no cover - numba itself broken
+            raise RuntimeError(f"the quarter-car kernel {key} does not compile as itself")
+    _VERIFIED.add(key)
+    return kernel
 
 
 def _run_threaded(kernel, designs: np.ndarray, args: tuple) -> None:
@@ -1062,7 +1095,9 @@ def _kernel_general(
         )
 
 
-def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool):
+def _make_variant_kernel(
+    kind: int, use_table: bool, use_coil: bool, use_law: bool, cache: bool = True
+):
     """The kernel of one variant: :func:`_design_loop` with the variant as constants.
 
     The closure's cell contents (``kind``, ``use_table``, ``use_coil``, ``use_law``) are
@@ -1071,11 +1106,12 @@ def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bo
     and signature, so each variant is compiled once, cached apart and never served for
     another. The cells also hold the engines' source fingerprint (``sources``), so code
     compiled from other sources of the laws or tables it calls is never served either
-    (:mod:`dihw.vehicle.compiled_cache`).
+    (:mod:`dihw.vehicle.compiled_cache`). ``cache=False`` compiles it in memory only.
     """
     sources = ENGINE_FINGERPRINT
 
-    @numba.njit(cache=True, nogil=True)
+    # returns the variant and the fingerprint it was compiled with
+    @numba.njit(cache=cache, nogil=True)
     def variant_kernel(
         designs,
         car,
@@ -1104,8 +1140,6 @@ def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bo
         map_data,
         coil_hist,
     ):
-        if sources < 0:  # never: it is here so that the fingerprint is one of the cells
-            return
         for q in range(designs.size):
             _design_loop(
                 designs[q],
@@ -1139,6 +1173,8 @@ def _make_variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bo
                 use_coil,
                 use_law,
             )
+        # what this code was compiled as, for _verified_kernel to check
+        return sources, kind, use_table, use_coil, use_law
 
     return variant_kernel
 
