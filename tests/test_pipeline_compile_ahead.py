@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import shutil
 import subprocess
 import sys
@@ -84,6 +85,15 @@ def test_a_cold_run_compiles_no_vehicle_kernel_in_its_own_process(short_example,
     assert run["compiled"].get("__main__", 0) == 1
     # ... and none of the vehicle engines' (every kernel came from the warm-up's entries)
     assert run["compiled"].get("dihw.vehicle", 0) == 0
+    # numba's cache index of a function can cross its keys between two processes saving
+    # at once; only the engines' kernels, which check what they were compiled as, may
+    # hold several entries (variants); every helper on disk holds one
+    for index in cache.rglob("*.nbi"):
+        with index.open("rb") as f:
+            pickle.load(f)  # numba's version
+            _stamp, overloads = pickle.loads(f.read())
+        if "variant_kernel" not in index.name and "full_car_kernel" not in index.name:
+            assert len(overloads) <= 1, (index.name, list(overloads))
 
 
 def test_warm_ups_write_nothing(short_example, tmp_path):

@@ -52,7 +52,10 @@ def table_arrays(
     return v, f, s, offsets, ends
 
 
-@numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+# not on disk: the two engines call it with different types, and numba's cache index of a
+# function with several keys can cross them between processes saving at once; its code
+# reaches the disk inside the kernels, which check what they were compiled as
+@numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def table_force(x, v, f, s, lo, hi, e, j):
     """(force N, segment) of the table ``v[lo:hi]``, ``f[lo:hi]`` of :func:`table_arrays` at
     strut velocity ``x`` (m/s), its slopes ``s`` and its row ``e`` of ends (8 values).

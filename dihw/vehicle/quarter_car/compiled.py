@@ -881,7 +881,10 @@ def _map_current(c, v, head, data, o):
     return _interp(c, _speed_rows(v, head, data, o), data[o : o + m], 0, m)
 
 
-@numba.njit(**_HELPER)
+# not on disk: it is specialised per variant (literal arguments), and numba's cache index of
+# a function with several keys can cross them between processes compiling at once (see
+# _verified_kernel); its code reaches the disk inside each variant kernel, which checks it
+@numba.njit(**(_HELPER | {"cache": False}))
 def _design_loop(
     d,
     car,
