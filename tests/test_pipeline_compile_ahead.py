@@ -26,28 +26,28 @@ FILES = (
     "full_car.toml",
 )
 
-# Runs the example project (shortened to 0.2 s) on an empty numba cache and counts, by
-# module, the functions numba compiles in this process (cache loads are not compiles).
+# Runs the example project (shortened to 0.2 s) on an empty numba cache and records the
+# functions numba compiles in this process (cache loads are not compiles): module, and
+# how many progress lines had been logged by then (which stage was running).
 COLD_RUN = """
-import collections, json, sys
+import json, sys
 import numba
 from numba.core import event
 from dihw.pipeline.run import run_project
 
-compiled = collections.Counter()
+lines, compiled = [], []
 
-class Count(event.Listener):
+class Record(event.Listener):
     def on_start(self, ev):
         pass
 
     def on_end(self, ev):
-        compiled[".".join(ev.data["dispatcher"].py_func.__module__.split(".")[:2])] += 1
+        compiled.append((ev.data["dispatcher"].py_func.__module__, len(lines)))
 
 def control(x):
     return x + 1
 
-lines = []
-with event.install_listener("numba:compile", Count()):
+with event.install_listener("numba:compile", Record()):
     run_project(sys.argv[1], sys.argv[2], log=lines.append, compile_ahead=sys.argv[3] == "1")
     numba.njit(control)(1)  # a compile in this process, which the listener must see
 print(json.dumps({"compiled": compiled, "log": lines}))
@@ -66,7 +66,7 @@ def short_example(tmp_path, repo_root):
 
 
 @pytest.mark.skipif(not compile_ahead.available(), reason="no fork, one CPU or threads alive")
-def test_a_cold_run_compiles_no_vehicle_kernel_in_its_own_process(short_example, tmp_path):
+def test_a_cold_run_compiles_every_vehicle_kernel_before_its_stage_runs(short_example, tmp_path):
     cache = tmp_path / "numba"
     cache.mkdir()
     got = subprocess.run(
@@ -77,14 +77,21 @@ def test_a_cold_run_compiles_no_vehicle_kernel_in_its_own_process(short_example,
         check=True,
     )
     run = json.loads(got.stdout.splitlines()[-1])
-    log = "\n".join(run["log"])
-    assert "[3/5] vehicle: computing" in log and "kernels compiled ahead" in log
-    assert "[4/5] full_car: computing" in log
-    assert log.count("kernels compiled ahead") == 2
+    log = run["log"]
+    at = {}  # each stage's first line (computing), by its tag
+    for i, line in enumerate(log):
+        at.setdefault(line.split(":")[0], i)
+    assert "kernels compiled ahead" in log[at["[3/5] vehicle"]]
+    assert "kernels compiled ahead" in log[at["[4/5] full_car"]]
+    compiled = [(module, when) for module, when in run["compiled"]]
     # the listener sees this process's compiles (the control compiled after the run) ...
-    assert run["compiled"].get("__main__", 0) == 1
-    # ... and none of the vehicle engines' (every kernel came from the warm-up's entries)
-    assert run["compiled"].get("dihw.vehicle", 0) == 0
+    assert compiled[-1] == ("__main__", len(log))
+    # ... none of the quarter car's (the child compiled them) ...
+    assert not [c for c in compiled if c[0].startswith("dihw.vehicle.quarter_car")]
+    # ... and the full car's only while the vehicle stage waited for the child (before
+    # its first line), none while any stage ran: the stages found every kernel compiled
+    full = [when for module, when in compiled if module.startswith("dihw.vehicle")]
+    assert full and set(full) == {at["[3/5] vehicle"]}
     # numba's cache index of a function can cross its keys between two processes saving
     # at once; only the engines' kernels, which check what they were compiled as, may
     # hold several entries (variants); every helper on disk holds one
@@ -131,4 +138,22 @@ def test_a_failed_warm_up_leaves_the_stage_to_compile_for_itself():
     assert ahead.started
     assert not ahead.wait("vehicle")  # over, in vain: the stage compiles for itself
     assert not ahead.wait("full_car")  # it had no warm-up
+    ahead.close()
+
+
+@pytest.mark.skipif(not compile_ahead.available(), reason="no fork, one CPU or threads alive")
+def test_later_warm_ups_run_in_this_process_at_the_first_wait():
+    ran = []
+    ahead = compile_ahead.CompileAhead(
+        None,
+        [
+            ("vehicle", lambda project, upstream: None, frozenset()),
+            ("full_car", lambda project, upstream: ran.append(upstream), frozenset({"eddy"})),
+        ],
+    )
+    assert ahead.started and ran == []  # the child took the first; the second waits here
+    assert ahead.wait("vehicle")
+    assert ran == [frozenset({"eddy"})]  # run before blocking on the child
+    assert ahead.wait("full_car")
+    assert ran == [frozenset({"eddy"})]  # once
     ahead.close()

@@ -1,19 +1,24 @@
-"""Compile the vehicle engines' kernels in a second process while the earlier stages run.
+"""Compile the vehicle engines' kernels while the earlier stages run.
 
 On a cold machine most of a run's vehicle stages is numba compiling their kernels (the
 quarter car's variant kernels and the full car's, ~10 s of CPU), not simulating; the
 flywheel and FEM eddy stages before them need none of it. A stage that can name that work
 without its upstream results (:class:`~dihw.pipeline.stage.CompilesAhead`) gets it done
-here: one forked process runs those stages' ``warm_up`` in stage order, filling numba's
-on-disk cache, while the parent runs the stages before them; before such a stage computes,
-the parent waits until its warm-up is done and then loads the kernels from the cache.
+early: a forked process runs the first such stage's ``warm_up``, filling numba's on-disk
+cache, while the parent runs the stages before it; when the parent reaches that stage and
+would wait, it first runs the later stages' warm-ups itself (the full car's, compiled
+here while the child compiles the quarter car's), then waits for the child and loads the
+kernels from the cache. On two cores the two processes are busy at once throughout.
 
-Why one process and the waits: numba's cache index of a function is rewritten by whoever
-saves an entry to it, without a lock, so two processes compiling *different*
-specialisations of one function at the same time could leave an index entry pointing at
-the other's code. Here only the child compiles the vehicle functions until the stage that
-needs them starts, and the child compiles them one stage after another; the parent's own
-stages before that (the FEM) compile none of them.
+Why this is safe to run at once: numba's cache index of a function is rewritten by whoever
+saves an entry to it, without a lock, so two processes saving *different* entries of one
+function at the same moment can leave one key pointing at the other's code. The two
+processes here compile different engines, whose kernels have index files of their own; the
+helpers the engines share or specialise are either compiled in memory with each kernel or
+cached under one key only (``tests/test_pipeline_compile_ahead.py`` asserts it on a cold
+run), and every kernel checks on its first call what it was compiled as
+(``dihw.vehicle.quarter_car.compiled``), so a crossed entry is caught and recompiled, never
+run. The parent's own stages before (the FEM) compile none of the vehicle functions.
 
 The warm-up is an optimisation only: where it cannot run (no ``fork``, other threads
 alive, one CPU, or it fails), each stage compiles for itself as before, with the same
@@ -27,7 +32,7 @@ import os
 import sys
 import threading
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from dihw.pipeline.project import Project
@@ -57,23 +62,24 @@ def available() -> bool:
     return len(os.sched_getaffinity(0)) >= 2
 
 
-def _child(project: Project, jobs: Sequence[WarmUp], done: Sequence, ok: Sequence) -> None:
+def _child(project: Project, job: WarmUp, done: Any, ok: Any) -> None:
     # the parent reports what it computes; the child's only product is numba's cache
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 1)
     os.dup2(devnull, 2)
-    for i, (_name, warm_up, upstream) in enumerate(jobs):
-        try:
-            warm_up(project, upstream)
-            ok[i] = 1
-        except Exception:
-            pass  # the stage then compiles for itself, with the same results
-        finally:
-            done[i].set()
+    _name, warm_up, upstream = job
+    try:
+        warm_up(project, upstream)
+        ok.value = 1
+    except Exception:
+        pass  # the stage then compiles for itself, with the same results
+    finally:
+        done.set()
 
 
 class CompileAhead:
-    """The warm-up process of one run: started with the stages' warm-ups, awaited by name.
+    """The warm-ups of one run: the first stage's in a forked process, started at once; the
+    later stages' in this process, at the first :meth:`wait`.
 
     Parameters
     ----------
@@ -86,18 +92,19 @@ class CompileAhead:
 
     def __init__(self, project: Project, jobs: Sequence[WarmUp]) -> None:
         self.names = tuple(name for name, _, _ in jobs)
-        self._done: dict[str, tuple[int, object]] = {}
-        self._ok = None
-        self._process = None
+        self._project = project
+        self._own = list(jobs[1:])
+        self._own_ok: dict[str, bool] = {}
+        self._first = jobs[0][0] if jobs else None
+        self._done = self._ok = self._process = None
         if not jobs or not available():
+            self._own = []
             return
         ctx = multiprocessing.get_context("fork")
-        done = [ctx.Event() for _ in jobs]
-        self._ok = ctx.Array("b", len(jobs), lock=False)
-        self._done = {name: (i, done[i]) for i, name in enumerate(self.names)}
+        self._done, self._ok = ctx.Event(), ctx.Value("b", 0, lock=False)
         self._process = ctx.Process(
             target=_child,
-            args=(project, tuple(jobs), done, self._ok),
+            args=(project, jobs[0], self._done, self._ok),
             name="dihw-compile-ahead",
         )
         self._process.daemon = True
@@ -109,23 +116,31 @@ class CompileAhead:
         return self._process is not None
 
     def wait(self, name: str, limit_s: float = WAIT_LIMIT_S) -> bool:
-        """Block until stage ``name``'s warm-up is over; True if it succeeded, False if the
-        stage has none, it failed, or its process died or overran ``limit_s`` (the stage
-        then compiles for itself).
+        """Have stage ``name``'s warm-up over; True if it succeeded, False if the stage has
+        none, it failed, or the child died or overran ``limit_s`` (the stage then compiles
+        for itself).
 
-        Once this returns, the child compiles nothing of stage ``name`` or of the stages
-        before it any more, so the caller's own compiling cannot race it on those.
+        The first call runs the later stages' warm-ups here before it blocks on the child's.
+        Once this returns, nothing compiles stage ``name``'s kernels in another process.
         """
-        if name not in self._done or self._process is None:
+        while self._own:
+            job_name, warm_up, upstream = self._own.pop(0)
+            try:
+                warm_up(self._project, upstream)
+                self._own_ok[job_name] = True
+            except Exception:
+                self._own_ok[job_name] = False  # the stage then compiles for itself
+        if name in self._own_ok:
+            return self._own_ok[name]
+        if name != self._first or self._process is None:
             return False
-        i, event = self._done[name]
         waited = 0.0
-        while not event.wait(0.1):
+        while not self._done.wait(0.1):
             waited += 0.1
             if not self._process.is_alive() or waited > limit_s:
                 self.close()
                 return False
-        return bool(self._ok[i])
+        return bool(self._ok.value)
 
     def close(self) -> None:
         """Stop the process if it still runs (a failed or finished run)."""
