@@ -132,9 +132,11 @@ def run_stages(
         for i, s in enumerate(todo)
         if compile_ahead and isinstance(s, CompilesAhead) and found[s.name][0] is None
     ]
-    # worth a second process only while a stage before them computes (else the stage
-    # would just wait for the child to do what it can do itself)
-    if jobs and all(found[s.name][0] is not None for s in todo[: jobs[0][0]]):
+    # worth a second process only with something to do beside it: a stage before the
+    # first warm-up that computes, or a second warm-up (else the stage would just wait
+    # for the child to do what it can do itself)
+    alone = all(found[s.name][0] is not None for s in todo[: jobs[0][0]]) if jobs else True
+    if len(jobs) == 1 and alone:
         jobs = []
     ahead = CompileAhead(project, [job for _, job in jobs])
     try:
