@@ -34,6 +34,7 @@ releases the GIL), which needs no separately compiled parallel kernel.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import itertools
 import sys
@@ -44,7 +45,7 @@ import numpy as np
 
 from dihw.vehicle.compiled_cache import ENGINE_FINGERPRINT, flush_if_sources_changed
 from dihw.vehicle.compiled_laws import decide_law
-from dihw.vehicle.compiled_table import table_arrays, table_force
+from dihw.vehicle.compiled_table import table_arrays, table_force_unsigned
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
 
@@ -139,10 +140,15 @@ def run_full_car_compiled(
     kernel = full_car_kernel(bool(np.any(strut_table >= 0)), law is not None)
     # the road row of each member (one shared row, or one per member)
     road_of = np.arange(n_batch) if samples.shape[1] > 1 else np.zeros(n_batch, dtype=np.int64)
+    # (n_ops, 15, 8): one row per input, its 7 outputs and a zero, so that each row is two
+    # packed 4-wide products (the zero column's sum is computed and never read)
+    op_rows = np.zeros((ops.shape[0], 15, 8))
+    op_rows[:, :, :7] = np.swapaxes(ops, 1, 2)
     args = (
-        np.ascontiguousarray(np.swapaxes(ops, 1, 2)),  # (n_ops, 15, 7): one row per input
+        op_rows,
         np.ascontiguousarray(op_of, dtype=np.int64),
         np.ascontiguousarray(s_map),
+        np.ascontiguousarray(s_map.T),  # (7, 4): the four strut velocities as 4-wide sums
         np.ascontiguousarray(c, dtype=float),
         strut_table,
         tab_v,
@@ -174,32 +180,90 @@ def run_full_car_compiled(
     bounds = np.linspace(0, n_batch, workers + 1).round().astype(int)
     with warnings.catch_warnings():  # e.g. a read-only cache folder: not the user's problem
         warnings.simplefilter("ignore", numba.NumbaWarning)
+        with _slp_vectorised():  # compile (or load) it here, on no member
+            kernel(0, 0, *args)
         run_in_threads(kernel, list(itertools.pairwise(bounds)), args, (0, 0))
     if law is None:
         return out_x, out_a, None, None
     return out_x, out_a, out_c, out_b
 
 
+@contextlib.contextmanager
+def _slp_vectorised():
+    """numba's compilations inside run LLVM's SLP vectoriser (``NUMBA_SLP_VECTORIZE``,
+    off by default and read at each compilation; a kernel loaded from the cache is the
+    machine code compiled with it).
+
+    It packs the kernel's straight-line 4-wide work (operator rows, stage states) into
+    AVX products: without it the restructured kernel measured no faster than before, with
+    it 1.3–1.5× (benchmarks/README.md, ``vehicle_fullcar.py``). It does not reassociate
+    or contract (no FMA), so the numbers are the scalar code's, bit for bit.
+    """
+    before = numba.config.SLP_VECTORIZE
+    numba.config.SLP_VECTORIZE = 1
+    try:
+        yield
+    finally:
+        numba.config.SLP_VECTORIZE = before
+
+
+_HELPER = dict(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
+@numba.njit(**_HELPER)
+def _row(a):
+    # the 14 values of a state row, loaded before any store: the stage combinations below
+    # then read only registers, which the vectoriser can pack (stores between the loads
+    # of an array that may alias keep them scalar)
+    return (a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13])
+
+
+@numba.njit(**_HELPER)
+def _put(a, t):
+    a[0], a[1], a[2], a[3], a[4], a[5], a[6] = t[0], t[1], t[2], t[3], t[4], t[5], t[6]
+    a[7], a[8], a[9], a[10], a[11], a[12], a[13] = t[7], t[8], t[9], t[10], t[11], t[12], t[13]
+
+
+@numba.njit(**_HELPER)
+def _axpy(x, a, k):
+    # x + a k on 14-tuples, as the reference's xs + (h a) k
+    return (
+        x[0] + a * k[0],
+        x[1] + a * k[1],
+        x[2] + a * k[2],
+        x[3] + a * k[3],
+        x[4] + a * k[4],
+        x[5] + a * k[5],
+        x[6] + a * k[6],
+        x[7] + a * k[7],
+        x[8] + a * k[8],
+        x[9] + a * k[9],
+        x[10] + a * k[10],
+        x[11] + a * k[11],
+        x[12] + a * k[12],
+        x[13] + a * k[13],
+    )
+
+
 @numba.njit(cache=True, inline="always")
-def _rhs(x, out, z, op_t, s_map, c, tabs, seg, tab_v, tab_f, tab_s, tab_off, tab_ends, tabled):
+def _rhs(x, out, z, op_t, s_t, c, tabs, seg, tab_v, tab_f, tab_s, tlo, thi, tend, tabled):
     # out = [q̇, q̈] with q̈ = op (q, z_g, strut damper forces), the reference's stacked
     # product. Every sum runs in the reference's order; the loops are only interchanged so
     # that independent sums advance together, in scalar accumulators (registers).
     v0 = v1 = v2 = v3 = 0.0
     for i in range(7):
         xi = x[7 + i]
-        v0 += xi * s_map[0, i]
-        v1 += xi * s_map[1, i]
-        v2 += xi * s_map[2, i]
-        v3 += xi * s_map[3, i]
+        v0 += xi * s_t[i, 0]
+        v1 += xi * s_t[i, 1]
+        v2 += xi * s_t[i, 2]
+        v3 += xi * s_t[i, 3]
     f0, f1, f2, f3 = c[0] * v0, c[1] * v1, c[2] * v2, c[3] * v3
     if tabled:  # a closure constant of the variant: compiled out without tables
         for w in range(4):
-            t = tabs[w]
-            if t >= 0:
+            if tabs[w] >= 0:
                 vw = v0 if w == 0 else (v1 if w == 1 else (v2 if w == 2 else v3))
-                ft, seg[w] = table_force(
-                    vw, tab_v, tab_f, tab_s, tab_off[t], tab_off[t + 1], tab_ends[t], seg[w]
+                ft, seg[w] = table_force_unsigned(
+                    vw, tab_v, tab_f, tab_s, tlo[w], thi[w], tend[w], seg[w]
                 )
                 if w == 0:
                     f0 = f0 + ft
@@ -209,7 +273,8 @@ def _rhs(x, out, z, op_t, s_map, c, tabs, seg, tab_v, tab_f, tab_s, tab_off, tab
                     f2 = f2 + ft
                 else:
                     f3 = f3 + ft
-    a0 = a1 = a2 = a3 = a4 = a5 = a6 = 0.0
+    # eight sums: the seventh output and the rows' zero pad, two packed products per input
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
     for j in range(15):
         if j < 7:
             sj = x[j]
@@ -230,10 +295,11 @@ def _rhs(x, out, z, op_t, s_map, c, tabs, seg, tab_v, tab_f, tab_s, tab_off, tab
         a4 += op_t[j, 4] * sj
         a5 += op_t[j, 5] * sj
         a6 += op_t[j, 6] * sj
+        a7 += op_t[j, 7] * sj
     for i in range(7):
         out[i] = x[7 + i]
     out[7], out[8], out[9], out[10] = a0, a1, a2, a3
-    out[11], out[12], out[13] = a4, a5, a6
+    out[11], out[12], out[13], out[14] = a4, a5, a6, a7
 
 
 @functools.cache
@@ -267,6 +333,7 @@ def full_car_kernel(tabled: bool, controlled: bool):
         ops,
         op_of,
         s_map,
+        s_t,
         c,
         strut_table,
         tab_v,
@@ -296,13 +363,18 @@ def full_car_kernel(tabled: bool, controlled: bool):
             return
         n = samples.shape[1]
         xs = np.zeros(14)
-        dx = np.zeros(14)
+        dx = np.zeros(15)
         ks = np.zeros((6, 14))
         z = np.zeros(4)  # the road under the wheels at the stage evaluated
         body_acc = np.zeros(4)  # the previous sample's z̈_s and z̈_u of each corner
         wheel_acc = np.zeros(4)
         bm = np.zeros(4)
-        seg = np.zeros(4, dtype=np.int64)
+        # each strut's table (its bounds in the stacked arrays and its ends), read once per
+        # member, and its segment; unsigned, as table_force_unsigned takes them
+        seg = np.zeros(4, dtype=np.uint64)
+        tlo = np.zeros(4, dtype=np.uint64)
+        thi = np.zeros(4, dtype=np.uint64)
+        tend = np.zeros((4, 8))
         for m in range(m_lo, m_hi):
             r = road_of[m]
             x = x0[m].copy()
@@ -312,7 +384,12 @@ def full_car_kernel(tabled: bool, controlled: bool):
             body_acc[:] = 0.0
             wheel_acc[:] = 0.0
             for w in range(4):
-                seg[w] = tab_off[tabs[w]] if tabs[w] >= 0 else 0
+                t = tabs[w]
+                if t >= 0:
+                    tlo[w] = seg[w] = tab_off[t]
+                    thi[w] = tab_off[t + 1]
+                    for i in range(8):
+                        tend[w, i] = tab_ends[t, i]
             for j in range(n):
                 if controlled:
                     mask = 0
@@ -346,13 +423,11 @@ def full_car_kernel(tabled: bool, controlled: bool):
                             xs[q] = x[q]
                         for w in range(4):
                             z[w] = samples[r, j, w]
-                    else:
-                        for q in range(14):
-                            xs[q] = x[q]
+                    else:  # xs = x + Σ (h a_i) k_i, in the reference's order
+                        xt = _row(x)
                         for i in range(st):
-                            h = ha[st, i]
-                            for q in range(14):
-                                xs[q] = xs[q] + h * ks[i, q]
+                            xt = _axpy(xt, ha[st, i], _row(ks[i]))
+                        _put(xs, xt)
                         for w in range(4):
                             if stage_index.shape[0] > 0:  # a sampled road
                                 i_row = stage_index[j, st]
@@ -365,15 +440,16 @@ def full_car_kernel(tabled: bool, controlled: bool):
                         dx,
                         z,
                         ops[k_op],
-                        s_map,
+                        s_t,
                         cm,
                         tabs,
                         seg,
                         tab_v,
                         tab_f,
                         tab_s,
-                        tab_off,
-                        tab_ends,
+                        tlo,
+                        thi,
+                        tend,
                         tabled,
                     )
                     for q in range(14):
@@ -395,11 +471,13 @@ def full_car_kernel(tabled: bool, controlled: bool):
                             break
                 if j == n - 1:
                     break
-                for st in range(6):
-                    h = hb[st]
+                # x + Σ (h b_i) k_i; DP5's b_1 is 0, and the reference skips it too
+                xt = _row(x)
+                for i in range(6):
+                    h = hb[i]
                     if h != 0.0:
-                        for q in range(14):
-                            x[q] = x[q] + h * ks[st, q]
+                        xt = _axpy(xt, h, _row(ks[i]))
+                _put(x, xt)
 
     return kernel
 
