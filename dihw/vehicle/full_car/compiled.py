@@ -164,9 +164,9 @@ def run_full_car_compiled(
         np.ascontiguousarray(np.moveaxis(samples, 1, 0)),  # road-major, as the outputs
         np.ascontiguousarray(stage_z),
         np.ascontiguousarray(rows, dtype=float),
-        np.ascontiguousarray(stage_index, dtype=np.int64),
+        np.ascontiguousarray(stage_index, dtype=np.uint64),  # unsigned: no wrap-around
         np.ascontiguousarray(stage_weight, dtype=float),
-        road_of.astype(np.int64),
+        road_of.astype(np.uint64),
         ha,
         hb,
         out_x,
@@ -363,8 +363,8 @@ def full_car_kernel(tabled: bool, controlled: bool):
             return
         n = samples.shape[1]
         xs = np.zeros(14)
-        dx = np.zeros(15)
-        ks = np.zeros((6, 14))
+        one = np.uint64(1)
+        ks = np.zeros((6, 15))  # each stage's slopes (and the operator's pad sum)
         z = np.zeros(4)  # the road under the wheels at the stage evaluated
         body_acc = np.zeros(4)  # the previous sample's z̈_s and z̈_u of each corner
         wheel_acc = np.zeros(4)
@@ -432,12 +432,12 @@ def full_car_kernel(tabled: bool, controlled: bool):
                             if stage_index.shape[0] > 0:  # a sampled road
                                 i_row = stage_index[j, st]
                                 wt = stage_weight[j, st]
-                                z[w] = (1.0 - wt) * rows[r, i_row, w] + wt * rows[r, i_row + 1, w]
+                                z[w] = (1.0 - wt) * rows[r, i_row, w] + wt * rows[r, i_row + one, w]
                             else:
                                 z[w] = stage_z[r, j, st, w]
-                    _rhs(
+                    _rhs(  # straight into this stage's row of slopes
                         xs,
-                        dx,
+                        ks[st],
                         z,
                         ops[k_op],
                         s_t,
@@ -452,21 +452,20 @@ def full_car_kernel(tabled: bool, controlled: bool):
                         tend,
                         tabled,
                     )
-                    for q in range(14):
-                        ks[st, q] = dx[q]
                     if st == 0:
                         for q in range(14):
                             out_x[m, j, q] = x[q]
                         for q in range(7):
-                            out_a[m, j, q] = dx[7 + q]
+                            out_a[m, j, q] = ks[0, 7 + q]
                         if controlled:
                             for w in range(4):
                                 out_c[m, j, w] = cm[w]
                                 out_b[m, j, w] = bm[w]
+                                k0 = ks[0]
                                 body_acc[w] = (
-                                    -s_map[w, 0] * dx[7] - s_map[w, 1] * dx[8] - s_map[w, 2] * dx[9]
+                                    -s_map[w, 0] * k0[7] - s_map[w, 1] * k0[8] - s_map[w, 2] * k0[9]
                                 )
-                                wheel_acc[w] = dx[10 + w]
+                                wheel_acc[w] = ks[0, 10 + w]
                         if j == n - 1:
                             break
                 if j == n - 1:
