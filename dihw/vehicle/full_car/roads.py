@@ -416,8 +416,15 @@ def stage_positions(steps: int, dt: float, n_last: int) -> tuple[np.ndarray, np.
 def _interpolate_rows(z_time: np.ndarray, s: np.ndarray, n_last: int) -> np.ndarray:
     """Rows of ``z_time`` (n, n_batch, 4) linearly interpolated at sample positions ``s``
     (t / dt), elementwise the arithmetic of :func:`road_function`'s scalar path (numpy, so
-    nothing to compile)."""
+    nothing to compile).
+
+    Computed in the road's own member-major layout and returned as a (len(s), n_batch, 4)
+    view of it, so that the compiled full car, which reads each member's heights as one
+    block, takes them without a transposing copy.
+    """
     j = np.minimum(np.floor(s + 1e-9), n_last - 1)
-    w = (s - j)[:, None, None]
+    w = (s - j)[None, :, None]
     j = j.astype(np.int64)
-    return (1.0 - w) * z_time[j] + w * z_time[j + 1]
+    z = np.moveaxis(z_time, 0, 1)  # (n_batch, n, 4)
+    lo, hi = np.take(z, j, axis=1), np.take(z, j + 1, axis=1)  # member-major, as z
+    return np.moveaxis((1.0 - w) * lo + w * hi, 1, 0)
