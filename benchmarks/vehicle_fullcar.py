@@ -16,9 +16,11 @@ eddy-like table damper at every corner (the pipeline's case), the built-in two-s
 of ``corner_controller`` (the same law as the hook above) on linear dampers, and the skyhook
 with the table dampers; against the Python reference loop on the same batch in the same run
 (``engine="reference"``); rates per wall second and per CPU second (the machine is shared,
-so the CPU rate is the load-independent one), and the load average. Each variant is its own
-kernel, compiled on first use: its first call in a fresh process with an empty numba cache
-(``NUMBA_CACHE_DIR`` a new folder) is timed against the same call with that cache filled.
+so the CPU rate is the load-independent one), the CPU time per simulation of a batch run
+serially (below ``PARALLEL_FROM``, on the calling thread), and the load average. Each
+variant is its own kernel, compiled on first use: its first call in a fresh process with an
+empty numba cache (``NUMBA_CACHE_DIR`` a new folder) is timed against the same call with
+that cache filled.
 
 Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root
 (``python benchmarks/vehicle_fullcar.py 128 compiled`` stops after the compiled full car).
@@ -133,10 +135,19 @@ def compiled_against_reference(n_batch: int) -> None:
             wall, cpu = time.perf_counter() - w0, time.process_time() - c0
             rates[engine] = (n_batch / wall, n_batch / cpu, got)
         dev = np.max(np.abs(rates["compiled"][2].q - rates["reference"][2].q))
+        # serially: a batch below PARALLEL_FROM runs on the calling thread; best of three
+        n_serial = min(PARALLEL_FROM - 1, n_batch)
+        serial = []
+        for _ in range(3):
+            c0 = time.process_time()
+            part = roads[:n_serial]
+            simulate_full_car(CAR, part, DURATION, DT, controller=ctl, damper_curve=curve)
+            serial.append((time.process_time() - c0) / n_serial)
         print(
             f"full car, {name}, batch of {n_batch}: compiled "
             f"{rates['compiled'][0]:.0f} sims/s ({rates['compiled'][1]:.0f} per CPU-s, "
-            f"{1e3 / rates['compiled'][1]:.1f} ms CPU per simulation), reference loop "
+            f"{1e3 / rates['compiled'][1]:.1f} ms CPU per simulation; serially, {n_serial} "
+            f"members on one thread, {1e3 * min(serial):.2f} ms CPU each), reference loop "
             f"{rates['reference'][0]:.1f} sims/s ({rates['reference'][1]:.1f} per CPU-s), ratio "
             f"{rates['compiled'][0] / rates['reference'][0]:.0f}x wall, "
             f"{rates['compiled'][1] / rates['reference'][1]:.0f}x CPU "

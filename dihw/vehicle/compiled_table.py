@@ -56,10 +56,12 @@ def table_arrays(
 @numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def table_force_unsigned(x, v, f, s, lo, hi, e, j):
     """:func:`table_force` on unsigned (uint64) ``lo``, ``hi`` and segment ``j``, returned
-    as uint64: the same comparisons and products, so the same numbers. numba guards every
-    signed index against a negative value (Python's wrap-around), a few instructions per
-    access; with unsigned ones it emits none, which in the full car's kernel (24 lookups a
-    step) measured ~1.2× on the whole loop (benchmarks/README.md, ``vehicle_fullcar.py``).
+    as uint64: the same comparisons and products, so the same numbers (a test holds the two
+    equal). numba guards every signed index against a negative value (Python's
+    wrap-around), a few instructions per access; with unsigned ones it emits none, which in
+    the full car's kernel (24 lookups a step) measured ~1.2× on the whole loop
+    (benchmarks/README.md, ``vehicle_fullcar.py``). The quarter car keeps the signed one:
+    calling this one from it added a function to each of its variants' cold compiles.
     """
     one = np.uint64(1)
     xc = min(max(x, v[lo]), v[hi - one])
@@ -84,8 +86,14 @@ def table_force(x, v, f, s, lo, hi, e, j):
     zero, and the last knot's slope is 0, which gives its force as np.interp does.
     np.interp's NaN guard is left out: with a finite table it acts only on a non-finite
     velocity, a run that has already diverged. The ends are selects, not branches or early
-    returns, which measured 2–10 times slower in an inlined derivative. The arithmetic is
-    :func:`table_force_unsigned`'s (one implementation), on the indices as uint64.
+    returns, which measured 2–10 times slower in an inlined derivative.
     """
-    out, seg = table_force_unsigned(x, v, f, s, np.uint64(lo), np.uint64(hi), e, np.uint64(j))
-    return out, np.int64(seg)
+    xc = min(max(x, v[lo]), v[hi - 1])
+    while j < hi - 1 and v[j + 1] <= xc:
+        j += 1
+    while j > lo and v[j] > xc:
+        j -= 1
+    out = s[j] * (x - v[j]) + f[j]
+    out = e[6] + e[2] * (x - e[4]) if x < e[0] else out
+    out = e[7] + e[3] * (x - e[5]) if x > e[1] else out
+    return out, j
