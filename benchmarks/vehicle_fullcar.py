@@ -16,11 +16,12 @@ eddy-like table damper at every corner (the pipeline's case), the built-in two-s
 of ``corner_controller`` (the same law as the hook above) on linear dampers, and the skyhook
 with the table dampers; against the Python reference loop on the same batch in the same run
 (``engine="reference"``); rates per wall second and per CPU second (the machine is shared,
-so the CPU rate is the load-independent one), the CPU time per simulation of a batch run
-serially (below ``PARALLEL_FROM``, on the calling thread), and the load average. Each
-variant is its own kernel, compiled on first use: its first call in a fresh process with an
-empty numba cache (``NUMBA_CACHE_DIR`` a new folder) is timed against the same call with
-that cache filled.
+so the CPU rate is the load-independent one), the same compiled batch called a second time
+(two calls of the same batch differ on a shared machine), the CPU time per simulation
+of a batch run serially (below ``PARALLEL_FROM``, on the calling thread), and the load
+average. Each variant is its own kernel, compiled on first use: its first call in a fresh
+process with an empty numba cache (``NUMBA_CACHE_DIR`` a new folder) is timed against the
+same call with that cache filled.
 
 Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root
 (``python benchmarks/vehicle_fullcar.py 128 compiled`` stops after the compiled full car).
@@ -127,10 +128,18 @@ def compiled_against_reference(n_batch: int) -> None:
         for warm in (1, PARALLEL_FROM):  # compile (or load) the kernel; start the threads
             simulate_full_car(CAR, roads[:warm, :11], 0.01, controller=ctl, damper_curve=curve)
         rates = {}
-        for engine in ("compiled", "reference"):
+        # the compiled batch twice: on the shared machine two calls of the same batch
+        # differed by up to 1.5x (the first call of a size in a process often the slower)
+        for engine in ("compiled", "again", "reference"):
             w0, c0 = time.perf_counter(), time.process_time()
             got = simulate_full_car(
-                CAR, roads, DURATION, DT, controller=ctl, damper_curve=curve, engine=engine
+                CAR,
+                roads,
+                DURATION,
+                DT,
+                controller=ctl,
+                damper_curve=curve,
+                engine="compiled" if engine == "again" else engine,
             )
             wall, cpu = time.perf_counter() - w0, time.process_time() - c0
             rates[engine] = (n_batch / wall, n_batch / cpu, got)
@@ -147,7 +156,9 @@ def compiled_against_reference(n_batch: int) -> None:
             f"full car, {name}, batch of {n_batch}: compiled "
             f"{rates['compiled'][0]:.0f} sims/s ({rates['compiled'][1]:.0f} per CPU-s, "
             f"{1e3 / rates['compiled'][1]:.1f} ms CPU per simulation; serially, {n_serial} "
-            f"members on one thread, {1e3 * min(serial):.2f} ms CPU each), reference loop "
+            f"members on one thread, {1e3 * min(serial):.2f} ms CPU each; called again "
+            f"{rates['again'][0]:.0f} sims/s, {1e3 / rates['again'][1]:.1f} ms CPU per "
+            f"simulation), reference loop "
             f"{rates['reference'][0]:.1f} sims/s ({rates['reference'][1]:.1f} per CPU-s), ratio "
             f"{rates['compiled'][0] / rates['reference'][0]:.0f}x wall, "
             f"{rates['compiled'][1] / rates['reference'][1]:.0f}x CPU "
