@@ -38,6 +38,7 @@ import contextlib
 import functools
 import itertools
 import sys
+import threading
 import warnings
 
 import numba
@@ -197,14 +198,20 @@ def _slp_vectorised():
     It packs the kernel's straight-line 4-wide work (operator rows, stage states) into
     AVX products: without it the restructured kernel measured no faster than before, with
     it 1.3–1.5× (benchmarks/README.md, ``vehicle_fullcar.py``). It does not reassociate
-    or contract (no FMA), so the numbers are the scalar code's, bit for bit.
+    or contract (no FMA), so the numbers are the scalar code's, bit for bit. The setting is
+    process-wide: a lock keeps two runs on threads from restoring it under each other's
+    compilation (a compilation elsewhere meanwhile is vectorised too, the same numbers).
     """
-    before = numba.config.SLP_VECTORIZE
-    numba.config.SLP_VECTORIZE = 1
-    try:
-        yield
-    finally:
-        numba.config.SLP_VECTORIZE = before
+    with _SLP_LOCK:
+        before = numba.config.SLP_VECTORIZE
+        numba.config.SLP_VECTORIZE = 1
+        try:
+            yield
+        finally:
+            numba.config.SLP_VECTORIZE = before
+
+
+_SLP_LOCK = threading.Lock()
 
 
 _HELPER = dict(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
