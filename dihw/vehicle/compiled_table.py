@@ -5,7 +5,8 @@ Both compiled engines (:mod:`dihw.vehicle.quarter_car.compiled` and
 (:class:`~dihw.vehicle.damper_curve.ForceVelocityTable`, e.g. the eddy curve) at
 every DP5 stage, as that class does: ``np.interp`` on its extended table, then
 its end slopes beyond it. :func:`table_arrays` stacks a list of tables once per
-batch; :func:`table_force` looks one up inside a kernel.
+batch; :func:`table_force` looks one up inside a kernel (:func:`table_force_unsigned`,
+the same lookup on unsigned indices, in the full car's).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from typing import Any
 import numba
 import numpy as np
 
-__all__ = ["table_arrays", "table_force"]
+__all__ = ["table_arrays", "table_force", "table_force_unsigned"]
 
 
 def table_arrays(
@@ -50,6 +51,28 @@ def table_arrays(
     for lo, hi in itertools.pairwise(offsets):
         s[lo : hi - 1] = np.diff(f[lo:hi]) / np.diff(v[lo:hi])
     return v, f, s, offsets, ends
+
+
+@numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def table_force_unsigned(x, v, f, s, lo, hi, e, j):
+    """:func:`table_force` on unsigned (uint64) ``lo``, ``hi`` and segment ``j``, returned
+    as uint64: the same comparisons and products, so the same numbers (a test holds the two
+    equal). numba guards every signed index against a negative value (Python's
+    wrap-around), a few instructions per access; with unsigned ones it emits none, which in
+    the full car's kernel (24 lookups a step) measured ~1.2× on the whole loop
+    (benchmarks/README.md, ``vehicle_fullcar.py``). The quarter car keeps the signed one:
+    calling this one from it added a function to each of its variants' cold compiles.
+    """
+    one = np.uint64(1)
+    xc = min(max(x, v[lo]), v[hi - one])
+    while j < hi - one and v[j + one] <= xc:
+        j += one
+    while j > lo and v[j] > xc:
+        j -= one
+    out = s[j] * (x - v[j]) + f[j]
+    out = e[6] + e[2] * (x - e[4]) if x < e[0] else out
+    out = e[7] + e[3] * (x - e[5]) if x > e[1] else out
+    return out, j
 
 
 # not on disk: the two engines call it with different types, and numba's cache index of a
