@@ -116,3 +116,28 @@ def test_unsigned_table_lookup_is_the_signed_one():
             for j in (lo, hi - 1, (lo + hi) // 2):
                 a, ja, b, jb = both(x, lo, hi, ends[t], j)
                 assert a == b and ja == jb, (x, j)
+
+
+def test_a_kernel_serving_for_another_variant_is_caught_and_replaced(monkeypatch):
+    """As the quarter car's (tests/test_vehicle_compiled_cache.py): the full-car kernel
+    reports what it was compiled as, and one that answers for another variant (as a
+    crossed cache entry would) is replaced by one compiled in memory, with a warning."""
+    from dihw.vehicle.full_car import compiled
+
+    real = compiled.full_car_kernel
+
+    def mis_served(tabled, controlled, cache=True):
+        # the disk cache's entry holds the variant without tables
+        return real(False, controlled) if cache else real(tabled, controlled, cache=False)
+
+    monkeypatch.setattr(compiled, "full_car_kernel", mis_served)
+    monkeypatch.setattr(compiled, "_REPLACED", {})
+    v = np.linspace(0.0, 2.0, 9)
+    curve = ForceVelocityTable(v, 1200.0 * v - 150.0 * v**2)
+    road = np.zeros((101, 4))
+    road[:, 0] = 0.05
+    with pytest.warns(RuntimeWarning, match="served other code for the full-car kernel"):
+        got = simulate_full_car(CAR, road, 0.1, damper_curve=curve, engine="compiled")
+    ref = simulate_full_car(CAR, road, 0.1, damper_curve=curve, engine="reference")
+    _close(got, ref)
+    assert np.max(np.abs(ref.q)) > 1e-3  # the step moved the car

@@ -17,7 +17,7 @@ processes here compile different engines, whose kernels have index files of thei
 helpers the engines share or specialise are either compiled in memory with each kernel or
 cached under one key only (``tests/test_pipeline_compile_ahead.py`` asserts it on a cold
 run), and every kernel checks on its first call what it was compiled as
-(``dihw.vehicle.quarter_car.compiled``), so a crossed entry is caught and recompiled, never
+(both engines' ``compiled`` modules), so a crossed entry is caught and recompiled, never
 run. The parent's own stages before (the FEM) compile none of the vehicle functions.
 
 The warm-up is an optimisation only: where it cannot run (no ``fork``, other threads

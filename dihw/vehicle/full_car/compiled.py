@@ -40,6 +40,7 @@ import itertools
 import sys
 import threading
 import warnings
+from typing import Any
 
 import numba
 import numpy as np
@@ -50,7 +51,7 @@ from dihw.vehicle.compiled_table import table_arrays, table_force_unsigned
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
 
-__all__ = ["PARALLEL_FROM", "full_car_kernel", "run_full_car_compiled"]
+__all__ = ["PARALLEL_FROM", "full_car_kernel", "run_full_car_compiled", "verified_kernel"]
 
 #: Batches of at least this many members run in threads (numba.config.NUMBA_NUM_THREADS).
 PARALLEL_FROM = 8
@@ -138,7 +139,7 @@ def run_full_car_compiled(
         out_c = np.empty((n_batch, n, 4))
         out_b = np.empty((n_batch, n, 4))
     strut_table = np.ascontiguousarray(strut_table, dtype=np.int64)
-    kernel = full_car_kernel(bool(np.any(strut_table >= 0)), law is not None)
+    variant = (bool(np.any(strut_table >= 0)), law is not None)
     # the road row of each member (one shared row, or one per member)
     road_of = np.arange(n_batch) if samples.shape[1] > 1 else np.zeros(n_batch, dtype=np.int64)
     # (n_ops, 15, 8): one row per input, its 7 outputs and a zero, so that each row is two
@@ -181,8 +182,7 @@ def run_full_car_compiled(
     bounds = np.linspace(0, n_batch, workers + 1).round().astype(int)
     with warnings.catch_warnings():  # e.g. a read-only cache folder: not the user's problem
         warnings.simplefilter("ignore", numba.NumbaWarning)
-        with _slp_vectorised():  # compile (or load) it here, on no member
-            kernel(0, 0, *args)
+        kernel = verified_kernel(*variant, args)
         run_in_threads(kernel, list(itertools.pairwise(bounds)), args, (0, 0))
     if law is None:
         return out_x, out_a, None, None
@@ -310,7 +310,7 @@ def _rhs(x, out, z, op_t, s_t, c, tabs, seg, tab_v, tab_f, tab_s, tlo, thi, tend
 
 
 @functools.cache
-def full_car_kernel(tabled: bool, controlled: bool):
+def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
     """The compiled kernel of one variant: with or without table dampers, with or without a
     corner law (built once per process, compiled or loaded from numba's cache on first call).
 
@@ -322,6 +322,8 @@ def full_car_kernel(tabled: bool, controlled: bool):
     controlled : bool
         A corner law decides c and b each step; without, the law, its histories and the
         inertance switching are compiled out.
+    cache : bool
+        Keep it in numba's disk cache (False: compiled in memory only).
 
     Returns
     -------
@@ -333,7 +335,7 @@ def full_car_kernel(tabled: bool, controlled: bool):
     # a cell too, so numba's cache key changes with the laws' and tables' sources
     sources = ENGINE_FINGERPRINT
 
-    @numba.njit(cache=True, nogil=True)
+    @numba.njit(cache=cache, nogil=True)
     def kernel(
         m_lo,
         m_hi,
@@ -366,8 +368,6 @@ def full_car_kernel(tabled: bool, controlled: bool):
         out_c,
         out_b,
     ):
-        if sources < 0:  # never: it is here so that the fingerprint is one of the cells
-            return
         n = samples.shape[1]
         xs = np.zeros(14)
         one = np.uint64(1)
@@ -484,8 +484,47 @@ def full_car_kernel(tabled: bool, controlled: bool):
                     if h != 0.0:
                         xt = _axpy(xt, h, _row(ks[i]))
                 _put(x, xt)
+        # what this code was compiled as, for verified_kernel to check
+        return sources, tabled, controlled
 
     return kernel
+
+
+def verified_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
+    """:func:`full_car_kernel`, checked on its first call in a process (on no member) to be
+    that variant compiled from these sources.
+
+    numba's disk cache index of a function is rewritten without a lock by every process
+    that saves to it, so two processes compiling two variants at once could leave one
+    variant's key on the other's machine code (as
+    :func:`dihw.vehicle.quarter_car.compiled.variant_kernel` explains); a kernel answering
+    for another is replaced by one compiled here, in memory, with a warning.
+
+    Parameters
+    ----------
+    tabled, controlled : bool
+        The variant (see :func:`full_car_kernel`).
+    args : tuple
+        The kernel's arguments after its member range.
+    """
+    key = (bool(tabled), bool(controlled))
+    want = (ENGINE_FINGERPRINT, *key)
+    kernel = _REPLACED.get(key) or full_car_kernel(*key)
+    with _slp_vectorised():  # compile (or load) it here, on no member
+        if tuple(kernel(0, 0, *args)) != want:
+            warnings.warn(
+                f"numba's disk cache served other code for the full-car kernel {key} "
+                "(a concurrent compile or a stale entry); compiling it afresh in memory",
+                RuntimeWarning,
+                stacklevel=3,
+            )
+            kernel = _REPLACED[key] = full_car_kernel(*key, cache=False)
+            if tuple(kernel(0, 0, *args)) != want:  # pragma: no cover - numba itself broken
+                raise RuntimeError(f"the full-car kernel {key} does not compile as itself")
+    return kernel
+
+
+_REPLACED: dict[tuple[bool, bool], Any] = {}
 
 
 # numba does not invalidate this module's cached functions when the laws or tables they
