@@ -54,6 +54,9 @@ print(json.dumps({"compiled": compiled, "log": lines}))
 """
 
 
+LINUX = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork: Linux only")
+
+
 @pytest.fixture()
 def short_example(tmp_path, repo_root):
     for name in FILES:
@@ -65,7 +68,10 @@ def short_example(tmp_path, repo_root):
     return project
 
 
-@pytest.mark.skipif(not compile_ahead.available(), reason="no fork, one CPU or threads alive")
+@pytest.mark.skipif(
+    not sys.platform.startswith("linux") or len(os.sched_getaffinity(0)) < 2,
+    reason="compiling ahead needs Linux's fork and two CPUs",
+)
 def test_a_cold_run_compiles_every_vehicle_kernel_before_its_stage_runs(short_example, tmp_path):
     cache = tmp_path / "numba"
     cache.mkdir()
@@ -129,8 +135,12 @@ def test_no_warm_up_while_another_thread_runs():
         other.join()
 
 
-@pytest.mark.skipif(not compile_ahead.available(), reason="no fork, one CPU or threads alive")
-def test_a_failed_warm_up_leaves_the_stage_to_compile_for_itself():
+@LINUX
+def test_a_failed_warm_up_leaves_the_stage_to_compile_for_itself(monkeypatch):
+    # earlier tests in this process leave threads (tqdm's monitor, Dask's IO loop), which
+    # make available() refuse; the child here only raises, so forking beside them is safe
+    monkeypatch.setattr(compile_ahead, "available", lambda: True)
+
     def fails(project, upstream):
         raise RuntimeError("warm-up broke")
 
@@ -141,8 +151,9 @@ def test_a_failed_warm_up_leaves_the_stage_to_compile_for_itself():
     ahead.close()
 
 
-@pytest.mark.skipif(not compile_ahead.available(), reason="no fork, one CPU or threads alive")
-def test_later_warm_ups_run_in_this_process_at_the_first_wait():
+@LINUX
+def test_later_warm_ups_run_in_this_process_at_the_first_wait(monkeypatch):
+    monkeypatch.setattr(compile_ahead, "available", lambda: True)  # as above
     ran = []
     ahead = compile_ahead.CompileAhead(
         None,
