@@ -168,3 +168,71 @@ def test_later_warm_ups_run_in_this_process_at_the_first_wait(monkeypatch):
     assert ahead.wait("full_car")
     assert ran == [frozenset({"eddy"})]  # once
     ahead.close()
+
+
+class _Stage:
+    """A stand-in stage: computes a number, compiles nothing."""
+
+    def __init__(self, name, compiles_kernels=False):
+        self.name, self.needs, self.compiles_kernels = name, (), compiles_kernels
+
+    def applies(self, project):
+        return True
+
+    def inputs(self, project):
+        return {}
+
+    def run(self, project, upstream, out_dir):
+        return {"value": 1.0}
+
+    def checks(self, project, result):
+        return []
+
+    def plots(self, result, out_dir):
+        return {}
+
+
+class _WarmStage(_Stage):
+    def warm_up(self, project, upstream):
+        pass
+
+
+@pytest.mark.parametrize(
+    ("stages", "ahead"),
+    [
+        # the FEM before the vehicle stages: both warm-ups
+        (["fem", "vehicle*", "full_car*"], ["vehicle", "full_car"]),
+        # one warm-up with nothing before it computing: the stage compiles for itself
+        (["vehicle*"], []),
+        # two warm-ups side by side even with nothing before
+        (["vehicle*", "full_car*"], ["vehicle", "full_car"]),
+        # never beside a stage that compiles engine kernels itself (the coils' lag penalty)
+        (["fem", "coils!", "vehicle*", "full_car*"], []),
+        # ... unless it comes after the first warm-up, which is over by then
+        (["fem", "vehicle*", "coils!", "full_car*"], ["vehicle", "full_car"]),
+    ],
+)
+def test_which_stages_compile_ahead(tmp_path, monkeypatch, stages, ahead):
+    from dihw.pipeline import run as run_module
+    from dihw.pipeline.cache import StageCache
+
+    started = []
+
+    class Recorder:  # stands for CompileAhead: records the jobs, warms nothing
+        def __init__(self, project, jobs):
+            started.append([name for name, _, _ in jobs])
+            self.names = ()
+
+        def close(self):
+            pass
+
+    monkeypatch.setattr(run_module, "CompileAhead", Recorder)
+    todo = tuple(
+        _WarmStage(s[:-1])
+        if s.endswith("*")
+        else _Stage(s.rstrip("!"), compiles_kernels=s.endswith("!"))
+        for s in stages
+    )
+    results, _, hits = run_module.run_stages(None, StageCache(tmp_path), todo)
+    assert started == [ahead]
+    assert not any(hits.values()) and all(r["value"] == 1.0 for r in results.values())

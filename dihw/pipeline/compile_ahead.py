@@ -18,7 +18,9 @@ helpers the engines share or specialise are either compiled in memory with each 
 cached under one key only (``tests/test_pipeline_compile_ahead.py`` asserts it on a cold
 run), and every kernel checks on its first call what it was compiled as
 (both engines' ``compiled`` modules), so a crossed entry is caught and recompiled, never
-run. The parent's own stages before (the FEM) compile none of the vehicle functions.
+run. The parent's own stages before (the FEM) compile none of the vehicle functions; a stage
+that does (``compiles_kernels``: the coils' lag penalty runs the quarter car) turns the
+warm-up off for the run.
 
 The warm-up is an optimisation only: where it cannot run (no ``fork``, other threads
 alive, one CPU, or it fails), each stage compiles for itself as before, with the same

@@ -135,8 +135,12 @@ def run_stages(
     # worth a second process only with something to do beside it: a stage before the
     # first warm-up that computes, or a second warm-up (else the stage would just wait
     # for the child to do what it can do itself)
-    alone = all(found[s.name][0] is not None for s in todo[: jobs[0][0]]) if jobs else True
-    if len(jobs) == 1 and alone:
+    before = todo[: jobs[0][0]] if jobs else []
+    alone = all(found[s.name][0] is not None for s in before)
+    # and never beside a stage that compiles engine kernels of its own (the coils' lag
+    # penalty): two processes must not compile one engine's kernels at once
+    beside = any(getattr(s, "compiles_kernels", False) and found[s.name][0] is None for s in before)
+    if (len(jobs) == 1 and alone) or beside:
         jobs = []
     ahead = CompileAhead(project, [job for _, job in jobs])
     try:

@@ -358,6 +358,9 @@ class CoilsStage:
 
     name = "coils"
     needs: tuple[str, ...] = ("flywheel",)
+    #: its lag penalty runs the compiled quarter car, with no warm-up of its own, so no
+    #: kernels are compiled ahead beside it (dihw.pipeline.compile_ahead)
+    compiles_kernels = True
 
     def applies(self, project: Project) -> bool:
         """Designs with coils and a ``[coils]`` list of currents."""
