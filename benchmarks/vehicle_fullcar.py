@@ -128,9 +128,9 @@ def compiled_against_reference(n_batch: int) -> None:
         for warm in (1, PARALLEL_FROM):  # compile (or load) the kernel; start the threads
             simulate_full_car(CAR, roads[:warm, :11], 0.01, controller=ctl, damper_curve=curve)
         rates = {}
-        # the compiled batch twice: on the shared machine two calls of the same batch
-        # differed by up to 1.5x (the first call of a size in a process often the slower)
-        for engine in ("compiled", "again", "reference"):
+        # the compiled batch three times: two calls of the same batch differed by up to
+        # 1.5x, on the shared machine and on the idle one alike
+        for engine in ("compiled", "again", "third", "reference"):
             w0, c0 = time.perf_counter(), time.process_time()
             got = simulate_full_car(
                 CAR,
@@ -139,7 +139,7 @@ def compiled_against_reference(n_batch: int) -> None:
                 DT,
                 controller=ctl,
                 damper_curve=curve,
-                engine="compiled" if engine == "again" else engine,
+                engine="compiled" if engine in ("again", "third") else engine,
             )
             wall, cpu = time.perf_counter() - w0, time.process_time() - c0
             rates[engine] = (n_batch / wall, n_batch / cpu, got)
@@ -157,7 +157,8 @@ def compiled_against_reference(n_batch: int) -> None:
             f"{rates['compiled'][0]:.0f} sims/s ({rates['compiled'][1]:.0f} per CPU-s, "
             f"{1e3 / rates['compiled'][1]:.1f} ms CPU per simulation; serially, {n_serial} "
             f"members on one thread, {1e3 * min(serial):.2f} ms CPU each; called again "
-            f"{rates['again'][0]:.0f} sims/s, {1e3 / rates['again'][1]:.1f} ms CPU per "
+            f"{rates['again'][0]:.0f} and {rates['third'][0]:.0f} sims/s, "
+            f"{1e3 / rates['again'][1]:.1f} and {1e3 / rates['third'][1]:.1f} ms CPU per "
             f"simulation), reference loop "
             f"{rates['reference'][0]:.1f} sims/s ({rates['reference'][1]:.1f} per CPU-s), ratio "
             f"{rates['compiled'][0] / rates['reference'][0]:.0f}x wall, "

@@ -834,12 +834,13 @@ VEHICLE: dict[str, Entry] = {
     "4 911": Bench(_VEHICLE_ENGINE, "4 911 (0.40 ms)"),
     "4.3": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
     "4.5": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
+    # the full car's batch of 128 over three runs (the idle machine)
     "588": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
-    "768": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
-    "587": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
-    "664": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
-    "390": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
-    "399": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
+    "779": Bench(_VEHICLE_ENGINE, "777, 762 and 779"),
+    "526": Bench(_VEHICLE_ENGINE, "584 and 526"),
+    "668": Bench(_VEHICLE_ENGINE, "622, 668 and 554"),
+    "374": Bench(_VEHICLE_ENGINE, "374 and 385"),
+    "587": Bench(_VEHICLE_ENGINE, "587, 456 and 503"),
     "11.0": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),  # rounded
     "11.5": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),
     "9.7": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
