@@ -48,9 +48,10 @@ def control(x):
     return x + 1
 
 with event.install_listener("numba:compile", Record()):
-    run_project(sys.argv[1], sys.argv[2], log=lines.append, compile_ahead=sys.argv[3] == "1")
+    res = run_project(sys.argv[1], sys.argv[2], log=lines.append, compile_ahead=sys.argv[3] == "1")
     numba.njit(control)(1)  # a compile in this process, which the listener must see
-print(json.dumps({"compiled": compiled, "log": lines}))
+rows = {k: res.results[k]["rows"] for k in ("vehicle", "full_car")}
+print(json.dumps({"compiled": compiled, "log": lines, "rows": rows}))
 """
 
 
@@ -98,6 +99,12 @@ def test_a_cold_run_compiles_every_vehicle_kernel_before_its_stage_runs(short_ex
     # its first line), none while any stage ran: the stages found every kernel compiled
     full = [when for module, when in compiled if module.startswith("dihw.vehicle")]
     assert full and set(full) == {at["[3/5] vehicle"]}
+    # the same numbers as the stages compiling for themselves (here, in this process)
+    from dihw.pipeline.run import run_project
+
+    plain = run_project(short_example, tmp_path / "plain", log=None, compile_ahead=False)
+    for stage in ("vehicle", "full_car"):
+        assert json.loads(json.dumps(plain.results[stage]["rows"])) == run["rows"][stage]
     # numba's cache index of a function can cross its keys between two processes saving
     # at once; only the engines' kernels, which check what they were compiled as, may
     # hold several entries (variants); every helper on disk holds one
