@@ -75,9 +75,10 @@ def table_force_unsigned(x, v, f, s, lo, hi, e, j):
     return out, j
 
 
-# not on disk: the two engines call it with different types, and numba's cache index of a
-# function with several keys can cross them between processes saving at once; its code
-# reaches the disk inside the kernels, which check what they were compiled as
+# not on disk: the engines have called it with different types, and a helper numba caches
+# under several keys can have them crossed between processes saving at once
+# (compiled_cache), unchecked; its code reaches the disk inside the quarter car's kernels,
+# which check what they were compiled as (the full car's call table_force_unsigned)
 @numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def table_force(x, v, f, s, lo, hi, e, j):
     """(force N, segment) of the table ``v[lo:hi]``, ``f[lo:hi]`` of :func:`table_arrays` at
