@@ -13,13 +13,24 @@ a ``git pull`` that changed only those would be served stale kernels. Two guards
 * :func:`flush_if_sources_changed`, called when each engine module is imported, empties
   the cache index of that module's compiled functions when the fingerprint stored
   beside their cache differs from the current one.
+
+numba's cache can also serve the wrong code outright: its index of a function is
+rewritten without a lock by each process that saves an entry, so two processes compiling
+two variants of one kernel at the same moment can leave one variant's key pointing at the
+other's machine code (numba issue #10128 is the same race on another file). So every
+engine kernel returns the variant and source fingerprint it was compiled with, and
+:func:`verified_kernel` checks them before a kernel runs any design, replacing a kernel that
+answers for another with one compiled in memory.
 """
 
 from __future__ import annotations
 
 import hashlib
+import warnings
+from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 __all__ = [
     "ENGINE_FINGERPRINT",
@@ -27,6 +38,7 @@ __all__ = [
     "STAMP_NAME",
     "flush_if_sources_changed",
     "sources_fingerprint",
+    "verified_kernel",
 ]
 
 #: The modules whose numba code the compiled engines' kernels contain.
@@ -109,3 +121,45 @@ def flush_if_sources_changed(module: ModuleType, fingerprint: int = ENGINE_FINGE
     except OSError:
         return False
     return True
+
+
+def verified_kernel(
+    kernel: Any,
+    probe: Callable[[Any], tuple],
+    want: tuple,
+    rebuild: Callable[[], Any],
+    name: str,
+) -> Any:
+    """``kernel`` if it reports being compiled as ``want``, else the same kernel compiled
+    afresh in memory (with a warning).
+
+    Parameters
+    ----------
+    kernel : numba dispatcher
+        An engine kernel, compiled or loaded from numba's disk cache by ``probe``.
+    probe : callable
+        ``probe(kernel)`` calls it on nothing (no designs) and returns what it reports.
+    want : tuple
+        What it should report: the source fingerprint and its variant.
+    rebuild : callable
+        ``rebuild()`` returns the same kernel, compiled in memory only.
+    name : str
+        What the kernel is, for the warning (e.g. ``"quarter-car kernel (0, True, ...)"``).
+
+    Raises
+    ------
+    RuntimeError
+        If the kernel compiled afresh does not report ``want`` either.
+    """
+    if tuple(probe(kernel)) == want:
+        return kernel
+    warnings.warn(
+        f"numba's disk cache served other code for the {name} "
+        "(a concurrent compile or a stale entry); compiling it afresh in memory",
+        RuntimeWarning,
+        stacklevel=4,
+    )
+    kernel = rebuild()
+    if tuple(probe(kernel)) != want:  # pragma: no cover - numba itself broken
+        raise RuntimeError(f"the {name} does not compile as itself")
+    return kernel

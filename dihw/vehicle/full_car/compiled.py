@@ -45,13 +45,17 @@ from typing import Any
 import numba
 import numpy as np
 
-from dihw.vehicle.compiled_cache import ENGINE_FINGERPRINT, flush_if_sources_changed
+from dihw.vehicle.compiled_cache import (
+    ENGINE_FINGERPRINT,
+    flush_if_sources_changed,
+    verified_kernel,
+)
 from dihw.vehicle.compiled_laws import decide_law
 from dihw.vehicle.compiled_table import table_arrays, table_force_unsigned
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
 
-__all__ = ["PARALLEL_FROM", "full_car_kernel", "run_full_car_compiled", "verified_kernel"]
+__all__ = ["PARALLEL_FROM", "checked_kernel", "full_car_kernel", "run_full_car_compiled"]
 
 #: Batches of at least this many members run in threads (numba.config.NUMBA_NUM_THREADS).
 PARALLEL_FROM = 8
@@ -182,7 +186,7 @@ def run_full_car_compiled(
     bounds = np.linspace(0, n_batch, workers + 1).round().astype(int)
     with warnings.catch_warnings():  # e.g. a read-only cache folder: not the user's problem
         warnings.simplefilter("ignore", numba.NumbaWarning)
-        kernel = verified_kernel(*variant, args)
+        kernel = checked_kernel(*variant, args)
         run_in_threads(kernel, list(itertools.pairwise(bounds)), args, (0, 0))
     if law is None:
         return out_x, out_a, None, None
@@ -484,21 +488,17 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                     if h != 0.0:
                         xt = _axpy(xt, h, _row(ks[i]))
                 _put(x, xt)
-        # what this code was compiled as, for verified_kernel to check
+        # what this code was compiled as, for checked_kernel to check
         return sources, tabled, controlled
 
     return kernel
 
 
-def verified_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
-    """:func:`full_car_kernel`, checked on its first call in a process (on no member) to be
-    that variant compiled from these sources.
-
-    numba's disk cache index of a function is rewritten without a lock by every process
-    that saves to it, so two processes compiling two variants at once could leave one
-    variant's key on the other's machine code (as
-    :func:`dihw.vehicle.quarter_car.compiled.variant_kernel` explains); a kernel answering
-    for another is replaced by one compiled here, in memory, with a warning.
+def checked_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
+    """:func:`full_car_kernel`, compiled or loaded and checked on its first call of every run
+    (on no member) to be that variant compiled from these sources
+    (:func:`dihw.vehicle.compiled_cache.verified_kernel`; one answering for another variant
+    is replaced by one compiled in memory).
 
     Parameters
     ----------
@@ -508,19 +508,16 @@ def verified_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
         The kernel's arguments after its member range.
     """
     key = (bool(tabled), bool(controlled))
-    want = (ENGINE_FINGERPRINT, *key)
-    kernel = _REPLACED.get(key) or full_car_kernel(*key)
     with _slp_vectorised():  # compile (or load) it here, on no member
-        if tuple(kernel(0, 0, *args)) != want:
-            warnings.warn(
-                f"numba's disk cache served other code for the full-car kernel {key} "
-                "(a concurrent compile or a stale entry); compiling it afresh in memory",
-                RuntimeWarning,
-                stacklevel=3,
-            )
-            kernel = _REPLACED[key] = full_car_kernel(*key, cache=False)
-            if tuple(kernel(0, 0, *args)) != want:  # pragma: no cover - numba itself broken
-                raise RuntimeError(f"the full-car kernel {key} does not compile as itself")
+        kernel = verified_kernel(
+            _REPLACED.get(key) or full_car_kernel(*key),
+            lambda kernel: kernel(0, 0, *args),
+            (ENGINE_FINGERPRINT, *key),
+            lambda: full_car_kernel(*key, cache=False),
+            f"full-car kernel {key}",
+        )
+    if kernel is not full_car_kernel(*key):
+        _REPLACED[key] = kernel
     return kernel
 
 

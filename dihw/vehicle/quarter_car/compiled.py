@@ -54,7 +54,11 @@ from numba.extending import overload
 
 from dihw.vehicle import controllers as ctl
 from dihw.vehicle.coil_driver import CoilControlled, CurrentDampingMap, tabulated_inductance
-from dihw.vehicle.compiled_cache import ENGINE_FINGERPRINT, flush_if_sources_changed
+from dihw.vehicle.compiled_cache import (
+    ENGINE_FINGERPRINT,
+    flush_if_sources_changed,
+    verified_kernel,
+)
 from dihw.vehicle.compiled_laws import (
     LAW_C5,
     LAW_C6,
@@ -458,33 +462,19 @@ _VERIFIED: set[tuple[int, bool, bool, bool]] = set()
 
 
 def _verified_kernel(key: tuple[int, bool, bool, bool], args: tuple) -> Any:
-    """The kernel of variant ``key``, checked to be that variant's code from these sources.
-
-    numba's disk cache can serve the wrong code: its index of a function is rewritten
-    without a lock by each process that saves an entry, so two processes compiling two
-    variants of one kernel at the same moment can leave one variant's key pointing at the
-    other's machine code (numba issue #10128 is the same race on another file). Every
-    variant kernel returns the variant and source fingerprint it was compiled with; the
-    first call in a process (on no designs) checks them, and a kernel that answers for
-    another is replaced by one compiled here, in memory, with a warning.
-    """
-    kernel = variant_kernel(*key)
-    if key in _VERIFIED:
-        return kernel
-    want = (ENGINE_FINGERPRINT, *key)
-    none = np.zeros(0, dtype=np.int64)
-    if tuple(kernel(none, *args)) != want:
-        warnings.warn(
-            f"numba's disk cache served other code for the quarter-car kernel {key} "
-            "(a concurrent compile or a stale entry); compiling it afresh in memory",
-            RuntimeWarning,
-            stacklevel=3,
+    """The kernel of variant ``key``, checked once per process to be that variant's code
+    from these sources (:func:`dihw.vehicle.compiled_cache.verified_kernel`)."""
+    if key not in _VERIFIED:
+        none = np.zeros(0, dtype=np.int64)
+        _VARIANT_KERNELS[key] = verified_kernel(
+            variant_kernel(*key),
+            lambda kernel: kernel(none, *args),
+            (ENGINE_FINGERPRINT, *key),
+            lambda: _make_variant_kernel(*key, cache=False),
+            f"quarter-car kernel {key}",
         )
-        kernel = _VARIANT_KERNELS[key] = _make_variant_kernel(*key, cache=False)
-        if tuple(kernel(none, *args)) != want:  # pragma: no cover - numba itself broken
-            raise RuntimeError(f"the quarter-car kernel {key} does not compile as itself")
-    _VERIFIED.add(key)
-    return kernel
+        _VERIFIED.add(key)
+    return _VARIANT_KERNELS[key]
 
 
 def _run_threaded(kernel, designs: np.ndarray, args: tuple) -> None:
