@@ -195,20 +195,15 @@ def _cases(
 
 
 def stand_in_upstream(names: frozenset[str]) -> dict[str, dict]:
-    """Stand-ins for the upstream results the vehicle stages read (those of the stages
-    ``names``): an inertance of 1 kg, a two-point force-velocity curve of 1000 N·s/m and
-    coils of 500-2000 N·s/m. They have the types and keys of the real results, so the
-    stages build the same kinds of cases from them (what the engines compile for); their
-    values are not used for anything else.
+    """Stand-ins for the upstream results the vehicle stages' cases are built from (those
+    of the stages ``names``): an inertance of 1 kg, a two-point force-velocity curve of
+    1000 N·s/m and coils of 500-2000 N·s/m. They have the types of the real results under
+    the keys the warm-ups read, so the stages build the same kinds of cases from them
+    (what the engines compile for); their values are not used for anything else.
     """
     out: dict[str, dict] = {
-        "flywheel": {"inertance": 1.0, "ratio": 1.0},
-        "eddy": {
-            "velocity_m_s": [0.0, 1.0],
-            "force_N": [0.0, 1000.0],
-            "c_trans": 1000.0,
-            "linear_velocity_range": [0.0, 1.0],
-        },
+        "flywheel": {"inertance": 1.0},
+        "eddy": {"velocity_m_s": [0.0, 1.0], "force_N": [0.0, 1000.0], "c_trans": 1000.0},
         "coils": {"c_min": 500.0, "c_max": 2000.0},
     }
     return {k: v for k, v in out.items() if k in names}
