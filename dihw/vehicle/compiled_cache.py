@@ -46,6 +46,7 @@ ENGINE_SOURCES = (
     "dihw.vehicle.compiled_laws",
     "dihw.vehicle.compiled_table",
     "dihw.vehicle.quarter_car.compiled",
+    "dihw.vehicle.quarter_car.model",  # node_coefficients
     "dihw.vehicle.full_car.compiled",
 )
 

@@ -77,7 +77,7 @@ from dihw.vehicle.compiled_laws import (
 from dihw.vehicle.compiled_table import table_arrays, table_force
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
-from dihw.vehicle.quarter_car.model import QuarterCar
+from dihw.vehicle.quarter_car.model import QuarterCar, node_coefficients
 
 __all__ = [
     "COIL_RECORDED",
@@ -525,13 +525,18 @@ def _interp(x, v, f, lo, hi):
     return out
 
 
+# the reference's own coefficients, compiled (not on disk: its code reaches the disk inside
+# each variant kernel)
+_node_coefficients = numba.njit(**(_HELPER | {"cache": False}))(node_coefficients)
+
+
 @numba.njit(**_HELPER)
 def _step_terms(c, b, force, k_gr, cr, gear, first_order, inertial):
     """The terms of the derivative that are constant over a step (the setting is held),
     so that a stage evaluation divides nothing: ρ, ρ²c, ρ²k, the coefficients of
     suspension_derivative's accelerations (the mass matrix's inverse applied to the body
-    and tyre forces), 1/(c1 + c2) for a first-order node and, for an inertial node, its
-    elimination factors and pivots' reciprocals, then the active force."""
+    and tyre forces), a first-order node's rate and branch force as coefficients on the
+    state or an inertial node's inverse 3×3 mass matrix, then the active force."""
     if gear:
         rho = k_gr / (k_gr - 1.0)
     else:
@@ -541,23 +546,31 @@ def _step_terms(c, b, force, k_gr, cr, gear, first_order, inertial):
     m12 = -b + m_gr * rho * (1.0 - rho)
     m22 = cr[1] + b + m_gr * ((1.0 - rho) * (1.0 - rho))
     det = m11 * m22 - m12 * m12
-    inv_c = 1.0 / (cr[9] + cr[12]) if first_order else 0.0
-    # the 3×3 mass matrix of an inertial node is symmetric positive definite, so
-    # elimination without pivoting is stable; it differs from LAPACK's pivoted solve by
-    # rounding only
-    b1, b2 = cr[10], cr[13]
-    a00, a01, a02 = m11 + b2, m12, -b2
-    a11, a12, a22 = m22 + b1, -b1, b1 + b2
-    l1 = l2 = l3 = 0.0
-    if inertial:
-        l1 = a01 / a00
-        l2 = a02 / a00
-        a11 -= l1 * a01
-        a12 -= l1 * a02
-        a22 -= l2 * a02
-        l3 = a12 / a11
-        a22 -= l3 * a12
-        a00, a11, a22 = 1.0 / a00, 1.0 / a11, 1.0 / a22
+    # a first-order node's rate and branch force as coefficients on the state
+    # (model.node_coefficients, as the reference); an inertial node's 3×3 mass matrix
+    # inverted by its cofactors, as the reference does: the inverse's six entries and the
+    # three differences that multiply the main strut's force (simulate.suspension_derivative)
+    i00 = i01 = i02 = i11 = i12 = i22 = 0.0
+    yc = bc = (0.0, 0.0, 0.0, 0.0, 0.0)
+    if first_order:
+        yc, bc = _node_coefficients(cr[8], cr[9], cr[11], cr[12])
+    elif inertial:
+        b1, b2 = cr[10], cr[13]
+        a00, a01, a02 = m11 + b2, m12, -b2
+        a11, a12, a22 = m22 + b1, -b1, b1 + b2
+        c00 = a11 * a22 - a12 * a12
+        c01 = a02 * a12 - a01 * a22
+        c02 = a01 * a12 - a02 * a11
+        det3 = a00 * c00 + a01 * c01 + a02 * c02
+        i00, i01, i02 = c00 / det3, c01 / det3, c02 / det3
+        i11 = (a00 * a22 - a02 * a02) / det3
+        i12 = (a01 * a02 - a00 * a12) / det3
+        i22 = (a00 * a11 - a01 * a01) / det3
+    # rows 7–16: the first-order node's coefficients, or the inertial node's inverse and
+    # the differences that multiply the main strut's force (zeros without a node)
+    nodes = (yc[0], yc[1], yc[2], yc[3], yc[4], bc[0], bc[1], bc[2], bc[3], bc[4])
+    if not first_order:
+        nodes = (0.0, i00, i01, i02, i11, i12, i22, i00 - i01, i01 - i11, i02 - i12)
     return (
         rho,
         rho * rho * c,
@@ -566,16 +579,7 @@ def _step_terms(c, b, force, k_gr, cr, gear, first_order, inertial):
         m12 / det,
         m11 / det,
         (m11 + m12) / det,
-        inv_c,
-        a01,
-        a02,
-        a12,
-        a00,
-        a11,
-        a22,
-        l1,
-        l2,
-        l3,
+        *nodes,
         force,
     )
 
@@ -712,16 +716,16 @@ def _rhs_first_order(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e,
     damper, j = _damper(v_u - v_s, m, use_table, gear, tv, tf, ts, lo, hi, e, j)
     f_main = (m[2] * (z_u - z_s) + m[17]) + damper
     f_tyre = cr[4] * (zg - z_u)
-    k1, c1, k2, c2 = cr[8], cr[9], cr[11], cr[12]
-    y_dot = (k1 * (z_u - y) + c1 * v_u - k2 * (y - z_s) + c2 * v_s) * m[7]
-    f_body = f_main + k2 * (y - z_s) + c2 * (y_dot - v_s)
+    y_dot = ((m[7] * z_u + m[8] * z_s) + (m[9] * v_u + m[10] * v_s)) - m[11] * y
+    f_branch = ((m[12] * z_u + m[13] * z_s) + (m[14] * v_u + m[15] * v_s)) + m[16] * y
+    f_body = f_main + f_branch
     acc_s = m[3] * f_body - m[4] * f_tyre
     acc_u = m[5] * f_tyre - m[6] * f_body
     return (v_s, v_u, acc_s, acc_u, y_dot, 0.0), j
 
 
 def _rhs_inertial(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j):
-    # an inertial series node (y, ẏ): the 3×3 mass matrix solved by the step's elimination
+    # an inertial series node (y, ẏ): the step's inverse 3×3 mass matrix applied to the forces
     z_s, z_u, v_s, v_u, y, v_y = x[0], x[1], x[2], x[3], x[4], x[5]
     damper, j = _damper(v_u - v_s, m, use_table, gear, tv, tf, ts, lo, hi, e, j)
     f_main = (m[2] * (z_u - z_s) + m[17]) + damper
@@ -729,29 +733,51 @@ def _rhs_inertial(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
     k1, c1, k2, c2 = cr[8], cr[9], cr[11], cr[12]
     f1 = k1 * (z_u - y) + c1 * (v_u - v_y)
     f2 = k2 * (y - z_s) + c2 * (v_y - v_s)
-    r0 = f_main + f2
-    r1 = f_tyre - f_main - f1
-    r2 = f1 - f2
-    r1 -= m[14] * r0
-    r2 -= m[15] * r0
-    r2 -= m[16] * r1
-    acc2 = r2 * m[13]
-    acc1 = (r1 - m[10] * acc2) * m[12]
-    acc0 = (r0 - m[8] * acc1 - m[9] * acc2) * m[11]
+    rest = f_tyre - f1
+    node = f1 - f2
+    acc0 = (m[8] * f2 + m[9] * rest + m[10] * node) + m[14] * f_main
+    acc1 = (m[9] * f2 + m[11] * rest + m[12] * node) + m[15] * f_main
+    acc2 = (m[10] * f2 + m[12] * rest + m[13] * node) + m[16] * f_main
     return (v_s, v_u, acc0, acc1, v_y, acc2), j
 
 
-@numba.njit(**_HELPER)
-def _axpy(x, a, k):
-    # x + a k on 6-tuples, as the reference's xs + (h a) k
-    return (
-        x[0] + a * k[0],
-        x[1] + a * k[1],
-        x[2] + a * k[2],
-        x[3] + a * k[3],
-        x[4] + a * k[4],
-        x[5] + a * k[5],
-    )
+def _axpy(x, a, k, kind):
+    """x + a k on the 6-tuple states, as the reference's xs + (h a) k, on the layout's own
+    rows (``kind``: 0 none, 1 first-order node, 2 inertial node; compiled by its overload)."""
+    raise NotImplementedError("compiled only")
+
+
+@overload(_axpy, prefer_literal=True)
+def _axpy_overload(x, a, k, kind):
+    # a layout without a node keeps rows 4–5 at the exact zeros they start from (its
+    # derivative's rows there are 0.0), so only its own rows are summed: the same numbers,
+    # a third fewer operations per stage
+    def plain(x, a, k, kind):
+        return (x[0] + a * k[0], x[1] + a * k[1], x[2] + a * k[2], x[3] + a * k[3], x[4], x[5])
+
+    def first_order(x, a, k, kind):
+        return (
+            x[0] + a * k[0],
+            x[1] + a * k[1],
+            x[2] + a * k[2],
+            x[3] + a * k[3],
+            x[4] + a * k[4],
+            x[5],
+        )
+
+    def every_row(x, a, k, kind):
+        return (
+            x[0] + a * k[0],
+            x[1] + a * k[1],
+            x[2] + a * k[2],
+            x[3] + a * k[3],
+            x[4] + a * k[4],
+            x[5] + a * k[5],
+        )
+
+    if isinstance(kind, types.IntegerLiteral):
+        return (plain, first_order, every_row)[kind.literal_value]
+    return every_row  # the general kernel: rows a layout leaves at zero stay 0.0 + a·0.0
 
 
 @numba.njit(**_HELPER)
@@ -954,6 +980,8 @@ def _design_loop(
     cp = coil_params[d]
     i_coil = 0.0  # the coil current, A: the extra state, advanced once per sample
     energy = 0.0
+    held = (np.nan, np.nan, np.nan, np.nan)  # the setting of m (NaN: none yet)
+    m = _step_terms(0.0, 0.0, 0.0, 2.0, cr, gear, kind == 1, kind == 2)
     for i in range(n_t):
         zg = z_grid[r, i]
         c, b, force, k_gr = _law(use_law, lw, lp, cr, x[0], x[1], x[2], x[3], zg, as_prev, au_prev)
@@ -963,8 +991,13 @@ def _design_loop(
         if use_coil and record:
             coil_hist[0, i, d] = i_mean
             coil_hist[1, i, d] = cmd
-        # a run-time flag, not the literal kind: one compiled copy serves every variant
-        m = _step_terms(c, b, force, k_gr, cr, gear, kind == 1, kind == 2)
+        # the step terms depend only on the setting: recomputed when it changes (a two-state
+        # law holds it for many samples), so the stages need not wait for the divisions
+        # (the same numbers: the same function of the same values)
+        if c != held[0] or b != held[1] or force != held[2] or k_gr != held[3]:
+            # a run-time flag, not the literal kind: one compiled copy serves every variant
+            m = _step_terms(c, b, force, k_gr, cr, gear, kind == 1, kind == 2)
+            held = (c, b, force, k_gr)
         dx, j = _rhs(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         as_prev = dx[2]
         au_prev = dx[3]
@@ -995,18 +1028,32 @@ def _design_loop(
         z0 = z_stage[r, i, 0]
         if z0 != zg:
             k0, j = _rhs(x, z0, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(x, a10, k0)
+        xs = _axpy(x, a10, k0, kind)
         k1, j = _rhs(xs, z_stage[r, i, 1], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(_axpy(x, a20, k0), a21, k1)
+        xs = _axpy(_axpy(x, a20, k0, kind), a21, k1, kind)
         k2, j = _rhs(xs, z_stage[r, i, 2], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(_axpy(_axpy(x, a30, k0), a31, k1), a32, k2)
+        xs = _axpy(_axpy(_axpy(x, a30, k0, kind), a31, k1, kind), a32, k2, kind)
         k3, j = _rhs(xs, z_stage[r, i, 3], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(_axpy(_axpy(_axpy(x, a40, k0), a41, k1), a42, k2), a43, k3)
+        xs = _axpy(
+            _axpy(_axpy(_axpy(x, a40, k0, kind), a41, k1, kind), a42, k2, kind), a43, k3, kind
+        )
         k4, j = _rhs(xs, z_stage[r, i, 4], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(_axpy(_axpy(_axpy(_axpy(x, a50, k0), a51, k1), a52, k2), a53, k3), a54, k4)
+        xs = _axpy(
+            _axpy(
+                _axpy(_axpy(_axpy(x, a50, k0, kind), a51, k1, kind), a52, k2, kind), a53, k3, kind
+            ),
+            a54,
+            k4,
+            kind,
+        )
         k5, j = _rhs(xs, z_stage[r, i, 5], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         # DP5's b_1 is 0; the reference skips it too
-        x = _axpy(_axpy(_axpy(_axpy(_axpy(x, b0, k0), b2, k2), b3, k3), b4, k4), b5, k5)
+        x = _axpy(
+            _axpy(_axpy(_axpy(_axpy(x, b0, k0, kind), b2, k2, kind), b3, k3, kind), b4, k4, kind),
+            b5,
+            k5,
+            kind,
+        )
     sums[d, 0] = s_acc
     sums[d, 1] = s_tyre
     sums[d, 2] = s_defl

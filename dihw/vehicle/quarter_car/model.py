@@ -25,6 +25,7 @@ __all__ = [
     "as_batch",
     "check_gear_ratio",
     "critical_stiffness",
+    "node_coefficients",
     "ride_optimal_damping",
 ]
 
@@ -261,3 +262,30 @@ def ride_optimal_damping(k: float, m_s: float, m_u: float, k_t: float) -> float:
     Valid for b = 0 under white-noise road velocity.
     """
     return k * np.sqrt((m_s + m_u) / k_t)
+
+
+def node_coefficients(k1: Any, c1: Any, k2: Any, c2: Any) -> tuple[tuple, tuple]:
+    """Coefficients of a first-order series node's rate ẏ and of the branch's force on the
+    body k2 (y − z_s) + c2 (ẏ − ż_s) (N) on (z_u, z_s, ż_u, ż_s, y).
+
+    The node's balance k1 (z_u − y) + c1 (ż_u − ẏ) = k2 (y − z_s) + c2 (ẏ − ż_s) solved
+    for ẏ with p = 1/(c1 + c2), expanded (each coefficient formed without cancellation
+    against another term): ẏ = p k1 z_u + p k2 z_s + p c1 ż_u + p c2 ż_s − p (k1 + k2) y,
+    and the force c2 p k1 z_u − k2 c1 p z_s + c2 p c1 ż_u − c2 c1 p ż_s + p (k2 c1 − c2 k1) y.
+
+    Parameters
+    ----------
+    k1, c1, k2, c2 : float or ndarray
+        The branch's stiffnesses (N/m) and damping (N·s/m), c1 + c2 > 0.
+
+    Returns
+    -------
+    tuple, tuple
+        The five coefficients of ẏ (1/s, 1/s, -, -, 1/s) and of the force (N/m, N/m,
+        N·s/m, N·s/m, N/m), in that order of the state.
+    """
+    p = 1.0 / (c1 + c2)
+    c2p = c2 * p
+    rate = (p * k1, p * k2, p * c1, p * c2, p * (k1 + k2))
+    force = (c2p * k1, -(k2 * c1) * p, c2p * c1, -(c2 * c1) * p, p * (k2 * c1 - c2 * k1))
+    return rate, force

@@ -33,7 +33,7 @@ from dihw.vehicle.coil_driver import CoilControlled
 from dihw.vehicle.controllers import Controller, Passive, Sample, Setting
 from dihw.vehicle.dp5 import dp5_step
 from dihw.vehicle.quarter_car import compiled as compiled_engine
-from dihw.vehicle.quarter_car.model import GearMechanism, QuarterCar
+from dihw.vehicle.quarter_car.model import GearMechanism, QuarterCar, node_coefficients
 from dihw.vehicle.quarter_car.time_grid import (
     grid_heights,
     stage_heights,
@@ -158,10 +158,14 @@ def suspension_derivative(p: CarArrays, x: np.ndarray, z_g: np.ndarray, s: Setti
         f_body = f_main
         if br is not None:
             y = x[4]
-            y_dot = (
-                br["k1"] * (z_u - y) + br["c1"] * v_u - br["k2"] * (y - z_s) + br["c2"] * v_s
-            ) * (1.0 / (br["c1"] + br["c2"]))
-            f_body = f_main + br["k2"] * (y - z_s) + br["c2"] * (y_dot - v_s)
+            # the node's balance k1 (z_u − y) + c1 (ż_u − ẏ) = k2 (y − z_s) + c2 (ẏ − ż_s)
+            # gives ẏ, and the branch's force on the body k2 (y − z_s) + c2 (ẏ − ż_s), as
+            # linear combinations of the state (coefficients of node_coefficients): neither
+            # waits for the damper, which the body force then adds by one sum
+            yc, bc = node_coefficients(br["k1"], br["c1"], br["k2"], br["c2"])
+            y_dot = ((yc[0] * z_u + yc[1] * z_s) + (yc[2] * v_u + yc[3] * v_s)) - yc[4] * y
+            f_branch = ((bc[0] * z_u + bc[1] * z_s) + (bc[2] * v_u + bc[3] * v_s)) + bc[4] * y
+            f_body = f_main + f_branch
             out[4] = y_dot
         # the 2×2 mass matrix's inverse applied to the body force and the tyre force (the
         # wheel's force is f_tyre − f_body): coefficients constant over a step, so the
@@ -174,17 +178,26 @@ def suspension_derivative(p: CarArrays, x: np.ndarray, z_g: np.ndarray, s: Setti
     f1 = br["k1"] * (z_u - y) + br["c1"] * (v_u - v_y)
     f2 = br["k2"] * (y - z_s) + br["c2"] * (v_y - v_s)
     b1, b2 = br["b1"], br["b2"]
-    n = z_s.shape[0]
-    mass = np.empty((n, 3, 3))
-    mass[:, 0, 0] = m11 + b2
-    mass[:, 0, 1] = mass[:, 1, 0] = m12
-    mass[:, 0, 2] = mass[:, 2, 0] = -b2
-    mass[:, 1, 1] = m22 + b1
-    mass[:, 1, 2] = mass[:, 2, 1] = -b1
-    mass[:, 2, 2] = b1 + b2
-    force = np.stack([f_main + f2, f_tyre - f_main - f1, f1 - f2], axis=1)
-    acc = np.linalg.solve(mass, force[:, :, None])[:, :, 0]
-    out[2], out[3], out[5] = acc[:, 0], acc[:, 1], acc[:, 2]
+    # the 3×3 mass matrix (symmetric positive definite) inverted by its cofactors, and the
+    # accelerations M⁻¹ (f_main + f2, f_tyre − f_main − f1, f1 − f2) with the f_main terms
+    # gathered last: the inverse is constant over a step, so the compiled engine, which
+    # repeats these operations, computes it once a step, and a stage's accelerations wait
+    # for the damper by one product and one sum only
+    a00, a01, a02 = m11 + b2, m12, -b2
+    a11, a12, a22 = m22 + b1, -b1, b1 + b2
+    c00 = a11 * a22 - a12 * a12
+    c01 = a02 * a12 - a01 * a22
+    c02 = a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    i00, i01, i02 = c00 / det, c01 / det, c02 / det
+    i11 = (a00 * a22 - a02 * a02) / det
+    i12 = (a01 * a02 - a00 * a12) / det
+    i22 = (a00 * a11 - a01 * a01) / det
+    rest = f_tyre - f1
+    node = f1 - f2
+    out[2] = (i00 * f2 + i01 * rest + i02 * node) + (i00 - i01) * f_main
+    out[3] = (i01 * f2 + i11 * rest + i12 * node) + (i01 - i11) * f_main
+    out[5] = (i02 * f2 + i12 * rest + i22 * node) + (i02 - i12) * f_main
     out[4] = v_y
     return out
 
