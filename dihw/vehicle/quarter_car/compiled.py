@@ -531,12 +531,39 @@ _node_coefficients = numba.njit(**(_HELPER | {"cache": False}))(node_coefficient
 
 
 @numba.njit(**_HELPER)
-def _step_terms(c, b, force, k_gr, cr, gear, first_order, inertial):
+def _step_terms(c, force, mt):
     """The terms of the derivative that are constant over a step (the setting is held),
-    so that a stage evaluation divides nothing: ρ, ρ²c, ρ²k, the coefficients of
-    suspension_derivative's accelerations (the mass matrix's inverse applied to the body
-    and tyre forces), a first-order node's rate and branch force as coefficients on the
-    state or an inertial node's inverse 3×3 mass matrix, then the active force."""
+    so that a stage evaluation divides nothing: ρ, ρ²c, then the terms of
+    :func:`_mass_terms` ``mt`` (which depend on b and k_gr only), then the active force."""
+    rho = mt[0]
+    return (
+        rho,
+        rho * rho * c,
+        mt[1],
+        mt[2],
+        mt[3],
+        mt[4],
+        mt[5],
+        mt[6],
+        mt[7],
+        mt[8],
+        mt[9],
+        mt[10],
+        mt[11],
+        mt[12],
+        mt[13],
+        mt[14],
+        mt[15],
+        force,
+    )
+
+
+@numba.njit(**_HELPER)
+def _mass_terms(b, k_gr, cr, gear, first_order, inertial):
+    """The step terms that depend on the inertance and the gear ratio only: ρ, ρ²k, the
+    coefficients of suspension_derivative's accelerations (the mass matrix's inverse
+    applied to the body and tyre forces), a first-order node's rate and branch force as
+    coefficients on the state or an inertial node's inverse 3×3 mass matrix."""
     if gear:
         rho = k_gr / (k_gr - 1.0)
     else:
@@ -573,14 +600,12 @@ def _step_terms(c, b, force, k_gr, cr, gear, first_order, inertial):
         nodes = (0.0, i00, i01, i02, i11, i12, i22, i00 - i01, i01 - i11, i02 - i12)
     return (
         rho,
-        rho * rho * c,
         rho * rho * cr[2],
         (m22 + m12) / det,
         m12 / det,
         m11 / det,
         (m11 + m12) / det,
         *nodes,
-        force,
     )
 
 
@@ -980,8 +1005,9 @@ def _design_loop(
     cp = coil_params[d]
     i_coil = 0.0  # the coil current, A: the extra state, advanced once per sample
     energy = 0.0
-    held = (np.nan, np.nan, np.nan, np.nan)  # the setting of m (NaN: none yet)
-    m = _step_terms(0.0, 0.0, 0.0, 2.0, cr, gear, kind == 1, kind == 2)
+    held = (np.nan, np.nan, np.nan, np.nan)  # the c, b, force and k_gr of m (NaN: none yet)
+    mt = _mass_terms(0.0, 2.0, cr, gear, kind == 1, kind == 2)
+    m = _step_terms(0.0, 0.0, mt)
     for i in range(n_t):
         zg = z_grid[r, i]
         c, b, force, k_gr = _law(use_law, lw, lp, cr, x[0], x[1], x[2], x[3], zg, as_prev, au_prev)
@@ -991,12 +1017,16 @@ def _design_loop(
         if use_coil and record:
             coil_hist[0, i, d] = i_mean
             coil_hist[1, i, d] = cmd
-        # the step terms depend only on the setting: recomputed when it changes (a two-state
-        # law holds it for many samples), so the stages need not wait for the divisions
-        # (the same numbers: the same function of the same values)
+        # the step terms change only with the setting, and their divisions only with b and
+        # k_gr: each part is recomputed when what it depends on changes (a two-state law
+        # holds its setting for many samples, a continuous law or LQR its b and k_gr), so
+        # the stages need not wait for them (the same numbers: the same functions of the
+        # same values)
         if c != held[0] or b != held[1] or force != held[2] or k_gr != held[3]:
-            # a run-time flag, not the literal kind: one compiled copy serves every variant
-            m = _step_terms(c, b, force, k_gr, cr, gear, kind == 1, kind == 2)
+            if b != held[1] or k_gr != held[3]:
+                # a run-time flag, not the literal kind: one compiled copy serves every variant
+                mt = _mass_terms(b, k_gr, cr, gear, kind == 1, kind == 2)
+            m = _step_terms(c, force, mt)
             held = (c, b, force, k_gr)
         dx, j = _rhs(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         as_prev = dx[2]
