@@ -558,30 +558,60 @@ def _step_terms(c, force, mt):
     )
 
 
-@numba.njit(**_HELPER)
-def _mass_terms(b, k_gr, cr, gear, first_order, inertial):
+def _mass_terms(b, k_gr, cr, gear, kind):
     """The step terms that depend on the inertance and the gear ratio only: ρ, ρ²k, the
     coefficients of suspension_derivative's accelerations (the mass matrix's inverse
-    applied to the body and tyre forces), a first-order node's rate and branch force as
-    coefficients on the state or an inertial node's inverse 3×3 mass matrix."""
-    if gear:
-        rho = k_gr / (k_gr - 1.0)
-    else:
-        rho = 1.0
-    m_gr = cr[6]
-    m11 = cr[0] + b + m_gr * rho * rho
-    m12 = -b + m_gr * rho * (1.0 - rho)
-    m22 = cr[1] + b + m_gr * ((1.0 - rho) * (1.0 - rho))
-    det = m11 * m22 - m12 * m12
-    # a first-order node's rate and branch force as coefficients on the state
-    # (model.node_coefficients, as the reference); an inertial node's 3×3 mass matrix
-    # inverted by its cofactors, as the reference does: the inverse's six entries and the
-    # three differences that multiply the main strut's force (simulate.suspension_derivative)
-    i00 = i01 = i02 = i11 = i12 = i22 = 0.0
-    yc = bc = (0.0, 0.0, 0.0, 0.0, 0.0)
-    if first_order:
+    applied to the body and tyre forces), then the series node's terms of
+    :func:`_node_terms` (compiled by its overload)."""
+    raise NotImplementedError("compiled only")
+
+
+@overload(_mass_terms, prefer_literal=True)
+def _mass_terms_overload(b, k_gr, cr, gear, kind):
+    def terms(b, k_gr, cr, gear, kind):
+        if gear:
+            rho = k_gr / (k_gr - 1.0)
+        else:
+            rho = 1.0
+        m_gr = cr[6]
+        m11 = cr[0] + b + m_gr * rho * rho
+        m12 = -b + m_gr * rho * (1.0 - rho)
+        m22 = cr[1] + b + m_gr * ((1.0 - rho) * (1.0 - rho))
+        det = m11 * m22 - m12 * m12
+        return (
+            rho,
+            rho * rho * cr[2],
+            (m22 + m12) / det,
+            m12 / det,
+            m11 / det,
+            (m11 + m12) / det,
+            *_node_terms(kind, cr, m11, m12, m22),
+        )
+
+    return terms
+
+
+def _node_terms(kind, cr, m11, m12, m22):
+    """The step terms' rows 7–16 for the series node (``kind``: 0 none, 1 first order,
+    2 inertial; compiled by its overload, so a variant compiles only its own node's): a
+    first-order node's rate and branch force as coefficients on the state
+    (model.node_coefficients, as the reference); an inertial node's 3×3 mass matrix
+    inverted by its cofactors, as the reference does (simulate.suspension_derivative), its
+    six entries and the three differences that multiply the main strut's force; zeros
+    without a node."""
+    raise NotImplementedError("compiled only")
+
+
+@overload(_node_terms, prefer_literal=True)
+def _node_terms_overload(kind, cr, m11, m12, m22):
+    def none(kind, cr, m11, m12, m22):
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def first_order(kind, cr, m11, m12, m22):
         yc, bc = _node_coefficients(cr[8], cr[9], cr[11], cr[12])
-    elif inertial:
+        return (yc[0], yc[1], yc[2], yc[3], yc[4], bc[0], bc[1], bc[2], bc[3], bc[4])
+
+    def inertial(kind, cr, m11, m12, m22):
         b1, b2 = cr[10], cr[13]
         a00, a01, a02 = m11 + b2, m12, -b2
         a11, a12, a22 = m22 + b1, -b1, b1 + b2
@@ -593,20 +623,18 @@ def _mass_terms(b, k_gr, cr, gear, first_order, inertial):
         i11 = (a00 * a22 - a02 * a02) / det3
         i12 = (a01 * a02 - a00 * a12) / det3
         i22 = (a00 * a11 - a01 * a01) / det3
-    # rows 7–16: the first-order node's coefficients, or the inertial node's inverse and
-    # the differences that multiply the main strut's force (zeros without a node)
-    nodes = (yc[0], yc[1], yc[2], yc[3], yc[4], bc[0], bc[1], bc[2], bc[3], bc[4])
-    if not first_order:
-        nodes = (0.0, i00, i01, i02, i11, i12, i22, i00 - i01, i01 - i11, i02 - i12)
-    return (
-        rho,
-        rho * rho * cr[2],
-        (m22 + m12) / det,
-        m12 / det,
-        m11 / det,
-        (m11 + m12) / det,
-        *nodes,
-    )
+        return (0.0, i00, i01, i02, i11, i12, i22, i00 - i01, i01 - i11, i02 - i12)
+
+    def either(kind, cr, m11, m12, m22):
+        if kind == 1:
+            return _node_terms(1, cr, m11, m12, m22)
+        if kind == 2:
+            return _node_terms(2, cr, m11, m12, m22)
+        return _node_terms(0, cr, m11, m12, m22)
+
+    if isinstance(kind, types.IntegerLiteral):
+        return (none, first_order, inertial)[kind.literal_value]
+    return either
 
 
 # --- the variant switches ------------------------------------------------------------------
@@ -1006,7 +1034,7 @@ def _design_loop(
     i_coil = 0.0  # the coil current, A: the extra state, advanced once per sample
     energy = 0.0
     held = (np.nan, np.nan, np.nan, np.nan)  # the c, b, force and k_gr of m (NaN: none yet)
-    mt = _mass_terms(0.0, 2.0, cr, gear, kind == 1, kind == 2)
+    mt = _mass_terms(0.0, 2.0, cr, gear, kind)
     m = _step_terms(0.0, 0.0, mt)
     for i in range(n_t):
         zg = z_grid[r, i]
@@ -1024,8 +1052,7 @@ def _design_loop(
         # same values)
         if c != held[0] or b != held[1] or force != held[2] or k_gr != held[3]:
             if b != held[1] or k_gr != held[3]:
-                # a run-time flag, not the literal kind: one compiled copy serves every variant
-                mt = _mass_terms(b, k_gr, cr, gear, kind == 1, kind == 2)
+                mt = _mass_terms(b, k_gr, cr, gear, kind)
             m = _step_terms(c, force, mt)
             held = (c, b, force, k_gr)
         dx, j = _rhs(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
