@@ -80,14 +80,15 @@ def test_python_hooks_stay_on_the_reference_engine():
 
 
 def test_each_variant_is_its_own_kernel_and_a_passive_car_without_tables_runs_on_it():
-    """Table / no table and law / no law are four kernels, built once each (numba keys its
-    cache by their constant flags); the one without either, forced, equals the exact linear
-    DP5 map that "auto" runs for a passive car at 1e-9."""
+    """Table / no table, law / no law and histories / sums only are eight kernels, built
+    once each (numba keys its cache by their constant flags); the one without a table or a
+    law, forced, equals the exact linear DP5 map that "auto" runs for a passive car at 1e-9."""
     from dihw.vehicle.full_car.compiled import full_car_kernel
 
-    kernels = {(t, c): full_car_kernel(t, c) for t in (False, True) for c in (False, True)}
-    assert len({id(k) for k in kernels.values()}) == 4
-    assert full_car_kernel(True, False) is kernels[True, False]
+    flags = [(t, c, r) for t in (False, True) for c in (False, True) for r in (False, True)]
+    kernels = {f: full_car_kernel(*f) for f in flags}
+    assert len({id(k) for k in kernels.values()}) == 8
+    assert full_car_kernel(True, False) is kernels[True, False, True]
     b = np.array([np.zeros(4), np.full(4, 5.0)])
     got = simulate_full_car(CAR, ROAD, 0.3, b=b, engine="compiled")
     _close(got, simulate_full_car(CAR, ROAD, 0.3, b=b))
@@ -126,9 +127,11 @@ def test_a_kernel_serving_for_another_variant_is_caught_and_replaced(monkeypatch
 
     real = compiled.full_car_kernel
 
-    def mis_served(tabled, controlled, cache=True):
+    def mis_served(tabled, controlled, record=True, cache=True):
         # the disk cache's entry holds the variant without tables
-        return real(False, controlled) if cache else real(tabled, controlled, cache=False)
+        if cache:
+            return real(False, controlled, record)
+        return real(tabled, controlled, record, cache=False)
 
     monkeypatch.setattr(compiled, "full_car_kernel", mis_served)
     monkeypatch.setattr(compiled, "_REPLACED", {})

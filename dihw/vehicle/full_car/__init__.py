@@ -6,7 +6,8 @@ The model lives in small modules; this one gathers their public names:
   mass/damping/stiffness matrices, statics, modes), :data:`CORNERS`, :data:`GRAVITY`;
 * :mod:`dihw.vehicle.full_car.file`: the ``[full_car]`` design-file table;
 * :mod:`dihw.vehicle.full_car.simulate`: :func:`simulate_full_car`, the per-corner
-  controller hook (:class:`CornerState`) and :class:`FullCarResult`;
+  controller hook (:class:`CornerState`) and :class:`FullCarResult`; the ride metrics
+  alone, without histories (:func:`simulate_full_car_metrics`, :class:`FullCarMetrics`);
 * :mod:`dihw.vehicle.full_car.roads`: road inputs (:class:`TrackRoad`,
   :func:`track_road`, :func:`road_input`, :func:`road_function`), wheels on the
   last axis;
@@ -29,7 +30,14 @@ from dihw.vehicle.full_car.file import full_car_from_mapping, load_full_car
 from dihw.vehicle.full_car.linear import LinearFullCar, state_space
 from dihw.vehicle.full_car.model import CORNERS, GRAVITY, FullCar, corner_geometry
 from dihw.vehicle.full_car.roads import TrackRoad, road_function, road_input, track_road
-from dihw.vehicle.full_car.simulate import CornerHook, CornerState, FullCarResult, simulate_full_car
+from dihw.vehicle.full_car.simulate import (
+    CornerHook,
+    CornerState,
+    FullCarMetrics,
+    FullCarResult,
+    simulate_full_car,
+    simulate_full_car_metrics,
+)
 
 __all__ = [
     "CORNERS",
@@ -39,6 +47,7 @@ __all__ = [
     "CornerHook",
     "CornerState",
     "FullCar",
+    "FullCarMetrics",
     "FullCarResult",
     "LinearFullCar",
     "TrackRoad",
@@ -52,6 +61,7 @@ __all__ = [
     "road_function",
     "road_input",
     "simulate_full_car",
+    "simulate_full_car_metrics",
     "state_space",
     "track_road",
 ]

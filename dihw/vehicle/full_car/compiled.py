@@ -21,13 +21,16 @@ tests/test_vehicle_compiled.py and tests/test_vehicle_fullcar_compiled.py. It co
 
 Other per-corner hooks (Python callables, coil-commanded laws) stay on the reference engine.
 
-The kernel is specialised by variant, with or without table dampers and with or without a
-corner law: :func:`full_car_kernel` builds one compiled function per variant, lazily, the
-first time a batch needs it, so a run compiles only what it uses (a passive car with tables,
-the pipeline's case, compiles no law and no inertance switching). The variant flags are
-closure constants: numba prunes the branches they switch off before it compiles, and its
-on-disk cache keys each variant by them (the hash of the closure's cells is part of the
-cache index key), so the cache never serves one variant for another. Batches of
+The kernel is specialised by variant: with or without table dampers, with or without a
+corner law, and recording the histories or only the sums of the ride metrics (:data:`SUMS`,
+accumulated sample by sample from the numbers the histories would hold, for
+:func:`~dihw.vehicle.full_car.simulate.simulate_full_car_metrics`). :func:`full_car_kernel`
+builds one compiled function per variant, lazily, the first time a batch needs it, so a
+run compiles only what it uses (the pipeline's case, a passive car with tables and no
+histories, compiles no law, no inertance switching and no history stores). The variant
+flags are closure constants: numba prunes the branches they switch off before it compiles,
+and its on-disk cache keys each variant by them (the hash of the closure's cells is part
+of the cache index key), so the cache never serves one variant for another. Batches of
 :data:`PARALLEL_FROM` or more members run in threads over slices of the batch (the kernel
 releases the GIL), which needs no separately compiled parallel kernel.
 """
@@ -40,6 +43,7 @@ import itertools
 import sys
 import threading
 import warnings
+from dataclasses import dataclass
 from typing import Any
 
 import numba
@@ -55,10 +59,58 @@ from dihw.vehicle.compiled_table import table_arrays, table_force_unsigned
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
 
-__all__ = ["PARALLEL_FROM", "checked_kernel", "full_car_kernel", "run_full_car_compiled"]
+__all__ = [
+    "PARALLEL_FROM",
+    "SUMS",
+    "CompiledRun",
+    "checked_kernel",
+    "full_car_kernel",
+    "run_full_car_compiled",
+]
 
 #: Batches of at least this many members run in threads (numba.config.NUMBA_NUM_THREADS).
 PARALLEL_FROM = 8
+
+#: Columns of the kernel's per-member sums without histories, in this order (SI units): Σ over
+#: the samples of the squared heave, roll and pitch accelerations; of each corner's squared
+#: dynamic tyre load k_t (z_g − z_u) and squared deflection δ = S q (FL, FR, RL, RR); the
+#: largest |roll|, |pitch| and strut speed |δ̇| (over the corners) of any sample.
+SUMS = (
+    *("acc_heave", "acc_roll", "acc_pitch"),
+    *(f"tyre_{w}" for w in ("FL", "FR", "RL", "RR")),
+    *(f"deflection_{w}" for w in ("FL", "FR", "RL", "RR")),
+    *("peak_roll", "peak_pitch", "peak_strut_speed"),
+)
+
+
+@dataclass(frozen=True)
+class CompiledRun:
+    """What one compiled batch returns: histories, or the metrics' sums.
+
+    Attributes
+    ----------
+    x, a : numpy.ndarray or None
+        States (n_batch, n, 14) and accelerations (n_batch, n, 7), SI; None without histories.
+    c, b : numpy.ndarray or None
+        Under a law (with histories), each corner's damping (N·s/m) and inertance (kg) held
+        over the step from each sample, (n_batch, n, 4); else None.
+    last : numpy.ndarray
+        The state at the last sample, (n_batch, 14).
+    sums : numpy.ndarray or None
+        Without histories, the :data:`SUMS` of each member, (n_batch, len(SUMS)); else None.
+    law_bad : tuple or None
+        Without histories, under a law that decided a negative or non-finite c or b: its
+        first sample and the c (N·s/m) and b (kg) of the members and corners decided wrongly
+        there (``(j, c, b)``); else None.
+    """
+
+    x: np.ndarray | None
+    a: np.ndarray | None
+    c: np.ndarray | None
+    b: np.ndarray | None
+    last: np.ndarray
+    sums: np.ndarray | None
+    law_bad: tuple[int, np.ndarray, np.ndarray] | None
 
 
 def run_full_car_compiled(
@@ -76,9 +128,14 @@ def run_full_car_compiled(
     rows: np.ndarray | None = None,
     stage_index: np.ndarray | None = None,
     stage_weight: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None]:
+    sample_index: np.ndarray | None = None,
+    sample_weight: np.ndarray | None = None,
+    k_t: np.ndarray | None = None,
+    record: bool = True,
+) -> CompiledRun:
     """States (n_batch, n, 14), accelerations (n_batch, n, 7) and, under a law, the
-    per-corner damping and inertance held over each step (n_batch, n, 4).
+    per-corner damping and inertance held over each step (n_batch, n, 4); or, with
+    ``record=False``, only each member's sums of the ride metrics (:data:`SUMS`).
 
     Parameters
     ----------
@@ -99,8 +156,8 @@ def run_full_car_compiled(
         The distinct tables.
     x0 : ndarray (n_batch, 14)
         Initial (q, q̇).
-    samples : ndarray (n, n_road, 4)
-        Road heights at the samples, m (n_road is 1 or n_batch).
+    samples : ndarray (n, n_road, 4) or None
+        Road heights at the samples, m (n_road is 1 or n_batch); None with ``rows``.
     stage_z : ndarray (n − 1, 6, n_road, 4) or None
         Road heights at the DP5 stage times, m; None with ``rows``.
     dt : float
@@ -114,22 +171,50 @@ def run_full_car_compiled(
         stage's row and weight (n − 1, 6) of :func:`~dihw.vehicle.full_car.roads.stage_positions`;
         the kernel interpolates (1 − w) rows[i] + w rows[i + 1] as the reference's road
         function does (the same numbers, without a (n − 1, 6, n_road, 4) array).
+    sample_index, sample_weight : ndarray, optional
+        With ``rows``: each sample's row and weight (n,) of
+        :func:`~dihw.vehicle.full_car.roads.sample_positions`, interpolated alike.
+    k_t : ndarray (4,), optional
+        Tyre stiffness per corner, N/m: needed without histories (the tyre-load sums).
+    record : bool
+        Record the histories (True) or only the sums (False: a kernel of its own).
+
+    Returns
+    -------
+    CompiledRun
     """
+    n_batch = x0.shape[0]
     if rows is None:
+        n = samples.shape[0]
         rows = np.zeros((1, 0, 4))
         stage_index = np.zeros((0, 6), dtype=np.int64)
         stage_weight = np.zeros((0, 6))
+        sample_index = np.zeros(0, dtype=np.int64)
+        sample_weight = np.zeros(0)
         stage_z = np.moveaxis(stage_z, 2, 0)
-    else:
+        samples = np.moveaxis(samples, 1, 0)  # road-major, as the outputs
+    else:  # the kernel interpolates the samples too
+        n = sample_index.shape[0]
         stage_z = np.zeros((1, 0, 6, 4))
+        samples = np.zeros((1, 0, 4))
+    n_road = rows.shape[0] if samples.shape[1] == 0 else samples.shape[0]
     tab_v, tab_f, tab_s, tab_off, tab_ends = table_arrays(tables)
     ha, hb = scaled_tableau(dt)
-    n_batch = x0.shape[0]
-    n = samples.shape[0]
-    # member-major: each member's history is one contiguous block (time-major writes from
-    # a member's loop jump a row of the whole batch per sample: a page per step at 128)
-    out_x = np.empty((n_batch, n, 14))
-    out_a = np.empty((n_batch, n, 7))
+    if record:
+        # member-major: each member's history is one contiguous block (time-major writes
+        # from a member's loop jump a row of the whole batch per sample: a page per step)
+        out_x = np.empty((n_batch, n, 14))
+        out_a = np.empty((n_batch, n, 7))
+        sums = np.zeros((0, len(SUMS)))
+    else:
+        out_x, out_a = np.zeros((0, 0, 14)), np.zeros((0, 0, 7))
+        sums = np.zeros((n_batch, len(SUMS)))
+        if k_t is None:
+            raise ValueError("the sums without histories need k_t")
+    last = np.empty((n_batch, 14))
+    law_bad = np.full(n_batch, -1, dtype=np.int64)  # first sample of a wrong c or b, or -1
+    law_bad_cb = np.zeros((n_batch, 8))  # the four c and four b decided there
+    k_t = np.zeros(4) if k_t is None else np.ascontiguousarray(k_t, dtype=float)
     if law is None:
         code = np.zeros(0, dtype=np.int64)
         params = car_rows = np.zeros((0, 14))
@@ -140,12 +225,13 @@ def run_full_car_compiled(
         params = np.ascontiguousarray(law["params"], dtype=float)
         car_rows = np.ascontiguousarray(law["car"], dtype=float)
         b_high = np.ascontiguousarray(law["b_high"], dtype=float)
-        out_c = np.empty((n_batch, n, 4))
-        out_b = np.empty((n_batch, n, 4))
+        shape = (n_batch, n, 4) if record else (0, 0, 4)
+        out_c = np.empty(shape)
+        out_b = np.empty(shape)
     strut_table = np.ascontiguousarray(strut_table, dtype=np.int64)
-    variant = (bool(np.any(strut_table >= 0)), law is not None)
+    variant = (bool(np.any(strut_table >= 0)), law is not None, bool(record))
     # the road row of each member (one shared row, or one per member)
-    road_of = np.arange(n_batch) if samples.shape[1] > 1 else np.zeros(n_batch, dtype=np.int64)
+    road_of = np.arange(n_batch) if n_road > 1 else np.zeros(n_batch, dtype=np.int64)
     # (n_ops, 15, 8): one row per input, its 7 outputs and a zero, so that each row is two
     # packed 4-wide products (the zero column's sum is computed and never read)
     op_rows = np.zeros((ops.shape[0], 15, 8))
@@ -167,18 +253,25 @@ def run_full_car_compiled(
         car_rows,
         b_high,
         np.ascontiguousarray(x0, dtype=float),
-        np.ascontiguousarray(np.moveaxis(samples, 1, 0)),  # road-major, as the outputs
+        np.ascontiguousarray(samples, dtype=float),
         np.ascontiguousarray(stage_z),
         np.ascontiguousarray(rows, dtype=float),
         np.ascontiguousarray(stage_index, dtype=np.uint64),  # unsigned: no wrap-around
         np.ascontiguousarray(stage_weight, dtype=float),
+        np.ascontiguousarray(sample_index, dtype=np.uint64),
+        np.ascontiguousarray(sample_weight, dtype=float),
         road_of.astype(np.uint64),
+        k_t,
         ha,
         hb,
         out_x,
         out_a,
         out_c,
         out_b,
+        sums,
+        last,
+        law_bad,
+        law_bad_cb,
     )
     workers = min(int(numba.config.NUMBA_NUM_THREADS), n_batch)
     if n_batch < PARALLEL_FROM:
@@ -188,9 +281,20 @@ def run_full_car_compiled(
         warnings.simplefilter("ignore", numba.NumbaWarning)
         kernel = checked_kernel(*variant, args)
         run_in_threads(kernel, list(itertools.pairwise(bounds)), args, (0, 0))
-    if law is None:
-        return out_x, out_a, None, None
-    return out_x, out_a, out_c, out_b
+    bad = None
+    if not record and np.any(law_bad >= 0):
+        j = int(law_bad[law_bad >= 0].min())
+        at = law_bad_cb[law_bad == j]
+        bad = (j, at[:, :4], at[:, 4:])
+    return CompiledRun(
+        x=out_x if record else None,
+        a=out_a if record else None,
+        c=out_c if record and law is not None else None,
+        b=out_b if record and law is not None else None,
+        last=last,
+        sums=None if record else sums,
+        law_bad=bad,
+    )
 
 
 @contextlib.contextmanager
@@ -313,10 +417,31 @@ def _rhs(x, out, z, op_t, s_t, c, tabs, seg, tab_v, tab_f, tab_s, tlo, thi, tend
     out[11], out[12], out[13], out[14] = a4, a5, a6, a7
 
 
-@functools.cache
-def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
+@numba.njit(cache=True, inline="always")
+def _accumulate(acc, x, k0, z, s_map, s_t, k_t):
+    # one sample's terms of SUMS, from the numbers the histories would hold: the state x,
+    # the accelerations k0[7:], the road z; δ and δ̇ summed in the order of q @ Sᵀ's terms
+    for q in range(3):
+        a = k0[7 + q]
+        acc[q] += a * a
+    for w in range(4):
+        f = k_t[w] * (z[w] - x[3 + w])
+        acc[3 + w] += f * f
+        d = 0.0
+        v = 0.0
+        for i in range(7):
+            d += s_map[w, i] * x[i]
+            v += x[7 + i] * s_t[i, w]
+        acc[7 + w] += d * d
+        acc[13] = max(acc[13], abs(v))
+    acc[11] = max(acc[11], abs(x[1]))
+    acc[12] = max(acc[12], abs(x[2]))
+
+
+def full_car_kernel(tabled: bool, controlled: bool, record: bool = True, cache: bool = True):
     """The compiled kernel of one variant: with or without table dampers, with or without a
-    corner law (built once per process, compiled or loaded from numba's cache on first call).
+    corner law, with histories or only the metrics' sums (built once per process, compiled
+    or loaded from numba's cache on first call).
 
     Parameters
     ----------
@@ -326,6 +451,9 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
     controlled : bool
         A corner law decides c and b each step; without, the law, its histories and the
         inertance switching are compiled out.
+    record : bool
+        Write the histories; without, the kernel accumulates each member's :data:`SUMS`
+        instead (the histories' stores compiled out, the sums' arithmetic compiled in).
     cache : bool
         Keep it in numba's disk cache (False: compiled in memory only).
 
@@ -335,9 +463,15 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
         ``kernel(m_lo, m_hi, *arrays)``: members m_lo .. m_hi − 1 of the batch, written
         into the output arrays (the argument order of :func:`run_full_car_compiled`'s call).
     """
-    tabled, controlled = bool(tabled), bool(controlled)
+    # one kernel per variant however the flags are passed (functools.cache keys by the call)
+    return _full_car_kernel_of(bool(tabled), bool(controlled), bool(record), bool(cache))
+
+
+@functools.cache
+def _full_car_kernel_of(tabled: bool, controlled: bool, record: bool, cache: bool):
     # a cell too, so numba's cache key changes with the laws' and tables' sources
     sources = ENGINE_FINGERPRINT
+    len_sums = len(SUMS)
 
     @numba.njit(cache=cache, nogil=True)
     def kernel(
@@ -364,19 +498,28 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
         rows,
         stage_index,
         stage_weight,
+        sample_index,
+        sample_weight,
         road_of,
+        k_t,
         ha,
         hb,
         out_x,
         out_a,
         out_c,
         out_b,
+        sums,
+        last,
+        law_bad,
+        law_bad_cb,
     ):
-        n = samples.shape[1]
+        sampled = sample_index.shape[0] > 0  # a sampled road: interpolate from its rows
+        n = sample_index.shape[0] if sampled else samples.shape[1]
         xs = np.zeros(14)
         one = np.uint64(1)
         ks = np.zeros((6, 15))  # each stage's slopes (and the operator's pad sum)
         z = np.zeros(4)  # the road under the wheels at the stage evaluated
+        zj = np.zeros(4)  # ... and at the sample
         body_acc = np.zeros(4)  # the previous sample's z̈_s and z̈_u of each corner
         wheel_acc = np.zeros(4)
         bm = np.zeros(4)
@@ -401,7 +544,15 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                     thi[w] = tab_off[t + 1]
                     for i in range(8):
                         tend[w, i] = tab_ends[t, i]
+            acc = np.zeros(len_sums)  # this member's sums (without histories)
             for j in range(n):
+                for w in range(4):
+                    if sampled:
+                        i_row = sample_index[j]
+                        wt = sample_weight[j]
+                        zj[w] = (1.0 - wt) * rows[r, i_row, w] + wt * rows[r, i_row + one, w]
+                    else:
+                        zj[w] = samples[r, j, w]
                 if controlled:
                     mask = 0
                     for w in range(4):
@@ -416,7 +567,7 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                             x[3 + w],
                             v_s,
                             x[10 + w],
-                            samples[r, j, w],
+                            zj[w],
                             body_acc[w],
                             wheel_acc[w],
                         )
@@ -424,6 +575,14 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                         bm[w] = bw
                         if bw == b_high[w]:
                             mask += 1 << w
+                    if not record and law_bad[m] < 0:  # the histories' check, sample by sample
+                        for w in range(4):
+                            if not (np.isfinite(cm[w] + bm[w]) and cm[w] >= 0.0 and bm[w] >= 0.0):
+                                law_bad[m] = j
+                        if law_bad[m] >= 0:
+                            for w in range(4):
+                                law_bad_cb[m, w] = cm[w]
+                                law_bad_cb[m, 4 + w] = bm[w]
                     k_op = op_of[m] + mask
                 # the six DP5 stages; stage 0 is the sample itself (its derivative is also
                 # the recorded acceleration). One derivative site in the loop: it is inlined,
@@ -433,7 +592,7 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                         for q in range(14):
                             xs[q] = x[q]
                         for w in range(4):
-                            z[w] = samples[r, j, w]
+                            z[w] = zj[w]
                     else:  # xs = x + Σ (h a_i) k_i, in the reference's order
                         xt = _row(x)
                         for i in range(st):
@@ -464,14 +623,18 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                         tabled,
                     )
                     if st == 0:
-                        for q in range(14):
-                            out_x[m, j, q] = x[q]
-                        for q in range(7):
-                            out_a[m, j, q] = ks[0, 7 + q]
+                        if record:
+                            for q in range(14):
+                                out_x[m, j, q] = x[q]
+                            for q in range(7):
+                                out_a[m, j, q] = ks[0, 7 + q]
+                        else:
+                            _accumulate(acc, x, ks[0], zj, s_map, s_t, k_t)
                         if controlled:
                             for w in range(4):
-                                out_c[m, j, w] = cm[w]
-                                out_b[m, j, w] = bm[w]
+                                if record:
+                                    out_c[m, j, w] = cm[w]
+                                    out_b[m, j, w] = bm[w]
                                 k0 = ks[0]
                                 body_acc[w] = (
                                     -s_map[w, 0] * k0[7] - s_map[w, 1] * k0[8] - s_map[w, 2] * k0[9]
@@ -480,6 +643,8 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                         if j == n - 1:
                             break
                 if j == n - 1:
+                    for q in range(14):
+                        last[m, q] = x[q]
                     break
                 # x + Σ (h b_i) k_i; DP5's b_1 is 0, and the reference skips it too
                 xt = _row(x)
@@ -488,13 +653,16 @@ def full_car_kernel(tabled: bool, controlled: bool, cache: bool = True):
                     if h != 0.0:
                         xt = _axpy(xt, h, _row(ks[i]))
                 _put(x, xt)
+            if not record:
+                for i in range(len_sums):
+                    sums[m, i] = acc[i]
         # what this code was compiled as, for checked_kernel to check
-        return sources, tabled, controlled
+        return sources, tabled, controlled, record
 
     return kernel
 
 
-def checked_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
+def checked_kernel(tabled: bool, controlled: bool, record: bool, args: tuple) -> Any:
     """:func:`full_car_kernel`, compiled or loaded and checked on its first call of every run
     (on no member) to be that variant compiled from these sources
     (:func:`dihw.vehicle.compiled_cache.verified_kernel`; one answering for another variant
@@ -502,12 +670,12 @@ def checked_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
 
     Parameters
     ----------
-    tabled, controlled : bool
+    tabled, controlled, record : bool
         The variant (see :func:`full_car_kernel`).
     args : tuple
         The kernel's arguments after its member range.
     """
-    key = (bool(tabled), bool(controlled))
+    key = (bool(tabled), bool(controlled), bool(record))
     with _slp_vectorised():  # compile (or load) it here, on no member
         kernel = verified_kernel(
             _REPLACED.get(key) or full_car_kernel(*key),
@@ -521,7 +689,7 @@ def checked_kernel(tabled: bool, controlled: bool, args: tuple) -> Any:
     return kernel
 
 
-_REPLACED: dict[tuple[bool, bool], Any] = {}
+_REPLACED: dict[tuple[bool, bool, bool], Any] = {}
 
 
 # numba does not invalidate this module's cached functions when the laws or tables they

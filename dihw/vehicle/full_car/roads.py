@@ -32,6 +32,7 @@ __all__ = [
     "TrackRoad",
     "road_function",
     "road_input",
+    "sample_positions",
     "stage_positions",
     "track_road",
     "wheels_last",
@@ -409,6 +410,33 @@ def stage_positions(steps: int, dt: float, n_last: int) -> tuple[np.ndarray, np.
         Rows i (int) and weights w (dimensionless), each (steps, 6).
     """
     s = ((np.arange(steps)[:, None] + np.asarray(DP5_C)) * dt) / dt
+    return _row_and_weight(s, n_last)
+
+
+def sample_positions(n_samples: int, dt: float, n_last: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and weight of a sampled road at every sample time j dt, (n_samples,): what
+    :func:`stage_positions` gives for the stage times, with the arithmetic of
+    :func:`road_function`'s ``z_g(np.arange(n_samples) * dt)``.
+
+    Parameters
+    ----------
+    n_samples : int
+        Number of samples j = 0 .. n_samples − 1.
+    dt : float
+        Sample interval, s.
+    n_last : int
+        Index of the road's last row (its number of rows − 1).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Rows i (int) and weights w (dimensionless), each (n_samples,).
+    """
+    return _row_and_weight((np.arange(n_samples) * dt) / dt, n_last)
+
+
+def _row_and_weight(s: np.ndarray, n_last: int) -> tuple[np.ndarray, np.ndarray]:
+    # sample positions s = t / dt to row and weight, as _interpolate_rows does
     row = np.minimum(np.floor(s + 1e-9), n_last - 1)
     return row.astype(np.int64), s - row
 

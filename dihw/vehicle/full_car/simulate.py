@@ -14,6 +14,12 @@ A table (non-linear) damper at any corner, ``damper_curve=`` (see
 damper c there (c from the car, ``c=`` or the controller): "parallel" means
 c plus the curve, a curve alone means c = 0 at that corner. It is evaluated
 at every solver stage, like the road.
+
+:func:`simulate_full_car_metrics` runs the same simulation for its ride metrics alone
+(:class:`FullCarMetrics`, the RMS and peak values :meth:`FullCarResult.metrics` computes
+from the histories): on the compiled engine its kernel sums them sample by sample and
+records no history, which for a large batch saves most of the memory and the numpy
+passes over it.
 """
 
 from __future__ import annotations
@@ -30,17 +36,24 @@ from dihw.vehicle.coil_driver import CoilControlled
 from dihw.vehicle.compiled_laws import SWITCHES_INERTANCE
 from dihw.vehicle.damper_curve import ForceVelocityTable
 from dihw.vehicle.dp5 import DP5_C, dp5_step
-from dihw.vehicle.full_car.compiled import run_full_car_compiled
+from dihw.vehicle.full_car.compiled import SUMS, run_full_car_compiled
 from dihw.vehicle.full_car.curves import corner_curves
 from dihw.vehicle.full_car.model import CORNERS, FullCar, checked_array
-from dihw.vehicle.full_car.roads import TrackRoad, road_function, stage_positions
+from dihw.vehicle.full_car.roads import (
+    TrackRoad,
+    road_function,
+    sample_positions,
+    stage_positions,
+)
 from dihw.vehicle.quarter_car.compiled import compiles, encode_case
 
 __all__ = [
     "CornerHook",
     "CornerState",
+    "FullCarMetrics",
     "FullCarResult",
     "simulate_full_car",
+    "simulate_full_car_metrics",
 ]
 
 
@@ -78,6 +91,77 @@ class CornerState:
 
 #: ``controller(t, CornerState) -> (c, b)``: per-corner damping (N·s/m) and inertance (kg).
 CornerHook = Callable[[float, CornerState], tuple[Any, Any]]
+
+
+@dataclass(frozen=True)
+class FullCarMetrics:
+    """Ride metrics of each batch member over the whole run, SI units.
+
+    An RMS is the plain mean over the output samples (t = 0 included, every sample the
+    same weight), √(Σ y_j² / n); a peak is the largest magnitude at any sample.
+
+    Attributes
+    ----------
+    rms_heave_acceleration : numpy.ndarray
+        RMS body heave acceleration, (n_batch,), m/s².
+    rms_roll_acceleration, rms_pitch_acceleration : numpy.ndarray
+        RMS roll and pitch accelerations, (n_batch,), rad/s².
+    rms_tyre_load : numpy.ndarray
+        RMS dynamic tyre load k_t (z_g − z_u) per corner (FL, FR, RL, RR), (n_batch, 4), N.
+    rms_deflection : numpy.ndarray
+        RMS suspension deflection δ = z_u − z_s per corner, (n_batch, 4), m.
+    peak_roll, peak_pitch : numpy.ndarray
+        Largest |roll| and |pitch|, (n_batch,), rad.
+    max_strut_speed : numpy.ndarray
+        Largest strut speed |δ̇| over the four corners, (n_batch,), m/s.
+    """
+
+    rms_heave_acceleration: np.ndarray
+    rms_roll_acceleration: np.ndarray
+    rms_pitch_acceleration: np.ndarray
+    rms_tyre_load: np.ndarray
+    rms_deflection: np.ndarray
+    peak_roll: np.ndarray
+    peak_pitch: np.ndarray
+    max_strut_speed: np.ndarray
+
+    def summary(self, member: int = 0) -> dict[str, Any]:
+        """One member's metrics as :meth:`FullCarResult.summary` reports them (units in the
+        keys; per-corner values by corner name)."""
+        return {
+            "rms_heave_acceleration_m_s2": float(self.rms_heave_acceleration[member]),
+            "rms_roll_acceleration_rad_s2": float(self.rms_roll_acceleration[member]),
+            "rms_pitch_acceleration_rad_s2": float(self.rms_pitch_acceleration[member]),
+            "peak_roll_rad": float(self.peak_roll[member]),
+            "peak_pitch_rad": float(self.peak_pitch[member]),
+            "rms_tyre_load_N": dict(zip(CORNERS, self.rms_tyre_load[member].tolist(), strict=True)),
+            "rms_deflection_m": dict(
+                zip(CORNERS, self.rms_deflection[member].tolist(), strict=True)
+            ),
+        }
+
+
+def _metrics_from_sums(sums: np.ndarray, n: int) -> FullCarMetrics:
+    """:class:`FullCarMetrics` from the compiled kernel's per-member sums (its ``SUMS``
+    columns) over ``n`` samples."""
+    col = {name: i for i, name in enumerate(SUMS)}
+
+    def rms(*names: str) -> np.ndarray:
+        return np.sqrt(sums[:, [col[k] for k in names]] / n)
+
+    tyre = rms(*(f"tyre_{w}" for w in CORNERS))
+    deflection = rms(*(f"deflection_{w}" for w in CORNERS))
+    heave, roll, pitch = rms("acc_heave", "acc_roll", "acc_pitch").T
+    return FullCarMetrics(
+        rms_heave_acceleration=heave,
+        rms_roll_acceleration=roll,
+        rms_pitch_acceleration=pitch,
+        rms_tyre_load=tyre,
+        rms_deflection=deflection,
+        peak_roll=sums[:, col["peak_roll"]].copy(),
+        peak_pitch=sums[:, col["peak_pitch"]].copy(),
+        max_strut_speed=sums[:, col["peak_strut_speed"]].copy(),
+    )
 
 
 @dataclass(frozen=True)
@@ -135,21 +219,28 @@ class FullCarResult:
         tyre = 0.5 * np.sum(self.car.k_t * (self.q[..., 3:] - self.road) ** 2, axis=-1)
         return kin + spring + tyre
 
-    def summary(self) -> dict[str, Any]:
-        """RMS and peak values over the whole run (first batch member), SI units."""
+    def metrics(self) -> FullCarMetrics:
+        """The ride metrics of every member (:class:`FullCarMetrics`), from the histories."""
 
         def rms(x: np.ndarray) -> np.ndarray:
-            return np.sqrt(np.mean(x**2, axis=0))
+            return np.sqrt(np.mean(x**2, axis=1))
 
-        return {
-            "rms_heave_acceleration_m_s2": float(rms(self.qdd[0, :, 0])),
-            "rms_roll_acceleration_rad_s2": float(rms(self.qdd[0, :, 1])),
-            "rms_pitch_acceleration_rad_s2": float(rms(self.qdd[0, :, 2])),
-            "peak_roll_rad": float(np.max(np.abs(self.q[0, :, 1]))),
-            "peak_pitch_rad": float(np.max(np.abs(self.q[0, :, 2]))),
-            "rms_tyre_load_N": dict(zip(CORNERS, rms(self.tyre_load[0]).tolist(), strict=True)),
-            "rms_deflection_m": dict(zip(CORNERS, rms(self.deflection[0]).tolist(), strict=True)),
-        }
+        strut_speed = self.qd @ self.car.deflection_map.T
+        return FullCarMetrics(
+            rms_heave_acceleration=rms(self.qdd[:, :, 0]),
+            rms_roll_acceleration=rms(self.qdd[:, :, 1]),
+            rms_pitch_acceleration=rms(self.qdd[:, :, 2]),
+            rms_tyre_load=rms(self.tyre_load),
+            rms_deflection=rms(self.deflection),
+            peak_roll=np.max(np.abs(self.q[:, :, 1]), axis=1),
+            peak_pitch=np.max(np.abs(self.q[:, :, 2]), axis=1),
+            max_strut_speed=np.max(np.abs(strut_speed), axis=(1, 2)),
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """RMS and peak values over the whole run (first batch member), SI units
+        (:meth:`FullCarMetrics.summary`)."""
+        return self.metrics().summary(0)
 
     def to_frame(self, member: int = 0) -> Any:
         """One batch member as a pandas DataFrame with units in the column names."""
@@ -232,6 +323,68 @@ def simulate_full_car(
     -------
     FullCarResult
     """
+    return _simulate(
+        car, road, duration, dt, controller, c, b, x0, method, rtol, damper_curve, engine, True
+    )
+
+
+def simulate_full_car_metrics(
+    car: FullCar,
+    road: Any = None,
+    duration: float = 5.0,
+    dt: float = 1e-3,
+    *,
+    controller: CornerHook | None = None,
+    c: Any = None,
+    b: Any = None,
+    x0: Any = None,
+    method: str = "dp5",
+    rtol: float = 1e-8,
+    damper_curve: Any = None,
+    engine: str = "auto",
+) -> FullCarMetrics:
+    """The ride metrics of :func:`simulate_full_car`'s run, without its histories.
+
+    The same simulation, parameters and engine choice as :func:`simulate_full_car`; the
+    result is ``simulate_full_car(...).metrics()`` (:meth:`FullCarResult.metrics`). On the
+    compiled engine (table dampers, built-in corner laws, or ``engine="compiled"``) a
+    kernel of its own accumulates the metrics' sums sample by sample from the numbers the
+    histories would hold and keeps no history (the same sums, summed in another order:
+    equal to round-off, tests/test_vehicle_fullcar_metrics.py); the other engines compute
+    the histories and reduce them.
+
+    Parameters
+    ----------
+    car, road, duration, dt, controller, c, b, x0, method, rtol, damper_curve, engine
+        As :func:`simulate_full_car`.
+
+    Returns
+    -------
+    FullCarMetrics
+        Per batch member.
+    """
+    return _simulate(
+        car, road, duration, dt, controller, c, b, x0, method, rtol, damper_curve, engine, False
+    )
+
+
+def _simulate(
+    car: FullCar,
+    road: Any,
+    duration: float,
+    dt: float,
+    controller: CornerHook | None,
+    c: Any,
+    b: Any,
+    x0: Any,
+    method: str,
+    rtol: float,
+    damper_curve: Any,
+    engine: str,
+    record: bool,
+) -> Any:
+    """:func:`simulate_full_car` (``record``: a FullCarResult) or
+    :func:`simulate_full_car_metrics` (FullCarMetrics)."""
     duration = float(checked_array("duration", duration))
     dt = float(checked_array("dt", dt))
     # 14 states and about 30 recorded series per design
@@ -251,14 +404,17 @@ def simulate_full_car(
         samples = np.concatenate([stage_z[:, 0], stage_z[-1:, -1]])
     elif sampled:  # every sample time at once (the same arithmetic as one by one)
         stage_z = None
-        samples = zg(np.arange(n) * dt)  # (n, 1 or n_batch, 4)
+        rows = np.asarray(road, dtype=float)
+        rows = rows[None] if rows.ndim == 2 else rows
+        samples = None  # (n, 1 or n_batch, 4), zg(np.arange(n) * dt), when needed
     else:
         stage_z = None
         samples = np.stack([zg(j * dt) for j in range(n)])  # (n, 1 or n_batch, 4)
     curves = corner_curves(damper_curve)
     curve_batch = None if curves is None or curves.n_batch == 1 else np.zeros((curves.n_batch, 4))
+    n_road = rows.shape[0] if sampled else samples.shape[1]
     n_batch = _batch_size(
-        c_des, b_des, x0, curve_batch, samples[0] if samples.shape[1] > 1 else None
+        c_des, b_des, x0, curve_batch, np.zeros((n_road, 4)) if n_road > 1 else None
     )
     if curves is not None:
         curves = curves.expanded(n_batch)
@@ -307,7 +463,8 @@ def simulate_full_car(
     if method == "adaptive":
         if controller is not None:
             raise InputError("method", method, "a per-step controller needs method='dp5'")
-        return _run_adaptive(car, lambda t, xs: rhs_at(zg(t), xs), c_now, b_now, x, zg, n, dt, rtol)
+        res = _run_adaptive(car, lambda t, xs: rhs_at(zg(t), xs), c_now, b_now, x, zg, n, dt, rtol)
+        return res if record else res.metrics()
     if engine not in ("auto", "compiled", "reference"):
         raise InputError("engine", engine, "expected 'auto', 'compiled' or 'reference'")
     tables_compile = curves is None or all(
@@ -323,10 +480,8 @@ def simulate_full_car(
             "corner laws of corner_controller",
         )
     if engine == "compiled" or (compiled and engine == "auto"):
-        rows = None
-        if sampled:  # the kernel interpolates the stage heights from the road's rows
-            rows = np.asarray(road, dtype=float)
-            rows = rows[None] if rows.ndim == 2 else rows
+        # on a sampled road the kernel interpolates the heights from the road's rows; the
+        # samples are computed here only for the histories' road
         return _run_compiled(
             car,
             operator,
@@ -334,15 +489,20 @@ def simulate_full_car(
             c_now,
             b_now,
             x,
-            samples,
+            zg(np.arange(n) * dt) if sampled and record else samples,
             None if sampled else all_stage_roads(),
             curves,
             dt,
             controller,
-            rows,
+            rows if sampled else None,
+            n,
+            record,
         )
+    if sampled:
+        samples = zg(np.arange(n) * dt)
     if controller is None and curves is None and not callable(road):
-        return _run_linear_map(car, op, c_now, b_now, x, samples, stage_z, dt)
+        res = _run_linear_map(car, op, c_now, b_now, x, samples, stage_z, dt)
+        return res if record else res.metrics()
 
     # time-major buffers: each sample is one contiguous write
     out_x = np.empty((n, n_batch, 14))
@@ -393,7 +553,7 @@ def simulate_full_car(
     t_grid = np.arange(n) * dt
     road_hist = np.broadcast_to(samples, (n, n_batch, 4)).transpose(1, 0, 2)
     out_x, out_a = out_x.transpose(1, 0, 2), out_a.transpose(1, 0, 2)
-    return FullCarResult(
+    res = FullCarResult(
         t=t_grid,
         q=out_x[..., :7],
         qd=out_x[..., 7:],
@@ -403,6 +563,7 @@ def simulate_full_car(
         b=out_b.transpose(1, 0, 2),
         car=car,
     )
+    return res if record else res.metrics()
 
 
 def _compiled_corner_law(controller: Any) -> bool:
@@ -419,12 +580,13 @@ def _compiled_corner_law(controller: Any) -> bool:
 
 
 def _run_compiled(
-    car, operator, op, c, b, x, samples, stage_z, curves, dt, controller, rows=None
-) -> FullCarResult:
+    car, operator, op, c, b, x, samples, stage_z, curves, dt, controller, rows, n, record
+) -> FullCarResult | FullCarMetrics:
     """Table dampers and/or built-in corner laws on the compiled engine (the loop's answer);
-    ``rows`` (n_road, n_rows, 4), m: a sampled road, interpolated at the stages in the kernel
-    (``stage_z`` None)."""
-    n_batch, n = x.shape[0], samples.shape[0]
+    ``rows`` (n_road, n_rows, 4), m: a sampled road, interpolated at the samples and stages
+    in the kernel (``stage_z`` None; ``samples`` only for the histories' road, or None).
+    ``record``: the histories (FullCarResult), else the metrics (FullCarMetrics)."""
+    n_batch = x.shape[0]
     tables = [] if curves is None else [f for f, _ in curves.groups]
     strut_table = np.full(n_batch * 4, -1, dtype=np.int64)
     if curves is not None:
@@ -434,11 +596,18 @@ def _run_compiled(
     if rows is None:
         n_road = max(samples.shape[1], stage_z.shape[2])
         stage_z = np.broadcast_to(stage_z, (n - 1, 6, n_road, 4))
+        samples_k = np.broadcast_to(samples, (n, n_road, 4))
     else:
-        n_road = rows.shape[0]
         index, weight = stage_positions(n - 1, dt, rows.shape[1] - 1)
-        stage = {"rows": rows, "stage_index": index, "stage_weight": weight}
-    samples_b = np.broadcast_to(samples, (n, n_road, 4))
+        s_index, s_weight = sample_positions(n, dt, rows.shape[1] - 1)
+        stage = {
+            "rows": rows,
+            "stage_index": index,
+            "stage_weight": weight,
+            "sample_index": s_index,
+            "sample_weight": s_weight,
+        }
+        samples_k = None
     law = None
     if controller is None:
         ops, op_of = op, np.arange(n_batch)
@@ -451,7 +620,7 @@ def _run_compiled(
         combos = np.where(bits == 1, b_high, b_low)  # (16, 4), kg
         ops, op_of = operator(combos), np.zeros(n_batch, dtype=np.int64)
         law = {"code": enc.law, "params": enc.law_params, "car": enc.car, "b_high": b_high}
-    out_x, out_a, out_c, out_b = run_full_car_compiled(
+    run = run_full_car_compiled(
         ops,
         op_of,
         car.deflection_map,
@@ -459,25 +628,34 @@ def _run_compiled(
         strut_table.reshape(n_batch, 4),
         tables,
         x,
-        samples_b,
+        samples_k,
         stage_z,
         dt,
         law,
+        k_t=car.k_t,
+        record=record,
         **stage,
     )
     from dihw.errors import SolverError
 
-    if law is not None:
-        bad = ~(np.isfinite(out_c + out_b) & (out_c >= 0) & (out_b >= 0))
-        if np.any(bad):
-            j = int(np.argmax(bad.any(axis=(0, 2))))
-            raise InputError(
-                "controller",
-                f"c={out_c[:, j].min():g}, b={out_b[:, j].min():g} at t={j * dt:g}",
-                "must return finite, non-negative damping and inertance",
-            )
-    if not np.all(np.isfinite(out_x[:, -1])):
+    out_x, out_a, out_c, out_b = run.x, run.a, run.c, run.b
+    bad = run.law_bad
+    if law is not None and record:
+        wrong = ~(np.isfinite(out_c + out_b) & (out_c >= 0) & (out_b >= 0))
+        if np.any(wrong):
+            j = int(np.argmax(wrong.any(axis=(0, 2))))
+            bad = (j, out_c[:, j], out_b[:, j])
+    if bad is not None:
+        j, c_j, b_j = bad
+        raise InputError(
+            "controller",
+            f"c={c_j.min():g}, b={b_j.min():g} at t={j * dt:g}",
+            "must return finite, non-negative damping and inertance",
+        )
+    if not np.all(np.isfinite(run.last)):
         raise SolverError("full-car simulation diverged (non-finite state); reduce dt")
+    if not record:
+        return _metrics_from_sums(run.sums, n)
     road_hist = np.broadcast_to(samples, (n, n_batch, 4)).transpose(1, 0, 2)
     return FullCarResult(
         t=np.arange(n) * dt,
