@@ -12,7 +12,8 @@ Variants, each on every road, against the car file as it is:
 
 Roads: the project's step under both tracks, and two independent ISO tracks
 (left, right) of the project's class and seed; rear wheels follow the front
-ones with the wheelbase delay. The three variants on both roads run as one batch.
+ones with the wheelbase delay. The three variants on both roads run as one batch, for its
+ride metrics alone (:func:`~dihw.vehicle.full_car.simulate_full_car_metrics`: no histories).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import numpy as np
 from dihw.pipeline.project import Project
 from dihw.pipeline.stage_vehicle import curve_range_check, flywheel_speed_check, stand_in_upstream
 from dihw.vehicle.damper_curve import ForceVelocityTable
-from dihw.vehicle.full_car import load_full_car, simulate_full_car
+from dihw.vehicle.full_car import load_full_car, simulate_full_car_metrics
 from dihw.vehicle.road_schema import build_road
 from dihw.vehicle.roads import track_pair, wheel_inputs
 
@@ -42,10 +43,6 @@ __all__ = [
 
 #: The full-car variants, in the order of the rows on each road.
 VARIANTS = ("reference", "linear", "nonlinear")
-
-
-def _rms(x: np.ndarray) -> np.ndarray:
-    return np.sqrt(np.mean(x**2, axis=1))
 
 
 def full_car_inputs(project: Project) -> dict[str, Any]:
@@ -110,7 +107,7 @@ def full_car_rows(
     ]
     z = np.stack([h for h in heights for _ in VARIANTS])
     n_roads = len(roads)
-    res = simulate_full_car(
+    res = simulate_full_car_metrics(
         car,
         z,
         duration,
@@ -119,13 +116,13 @@ def full_car_rows(
         b=np.tile(bb, (n_roads, 1)),
         damper_curve=curves * n_roads,
     )
-    strut_speed = np.abs(res.qd @ car.deflection_map.T).max(axis=(1, 2))
+    strut_speed = res.max_strut_speed
     values = {
-        "rms_heave_acceleration": _rms(res.qdd[:, :, 0]),
-        "rms_roll_acceleration": _rms(res.qdd[:, :, 1]),
-        "rms_pitch_acceleration": _rms(res.qdd[:, :, 2]),
-        "rms_tyre_load": _rms(res.tyre_load).mean(axis=1),
-        "rms_deflection": _rms(res.deflection).mean(axis=1),
+        "rms_heave_acceleration": res.rms_heave_acceleration,
+        "rms_roll_acceleration": res.rms_roll_acceleration,
+        "rms_pitch_acceleration": res.rms_pitch_acceleration,
+        "rms_tyre_load": res.rms_tyre_load.mean(axis=1),
+        "rms_deflection": res.rms_deflection.mean(axis=1),
     }
     rows = []
     for j, name in enumerate(roads):
