@@ -23,6 +23,13 @@ average. Each variant is its own kernel, compiled on first use: its first call i
 process with an empty numba cache (``NUMBA_CACHE_DIR`` a new folder) is timed against the
 same call with that cache filled.
 
+Then, per variant, the ride metrics alone (``simulate_full_car_metrics``: the kernel variant
+that sums the metrics sample by sample and records no history) on the same batch, three
+calls, best and all printed with the CPU time per simulation, against the histories batch
+followed by ``FullCarResult.metrics()`` (the same numbers from the histories) in the same
+run, and the largest relative difference of the two metric sets. The pipeline's case, the
+passive car with tables and no histories, also has its first call timed cold and warm.
+
 Run: ``python benchmarks/vehicle_fullcar.py [n_batch]`` from the repository root
 (``python benchmarks/vehicle_fullcar.py 128 compiled`` stops after the compiled full car).
 """
@@ -37,7 +44,13 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from dihw.vehicle.damper_curve import ForceVelocityTable
-from dihw.vehicle.full_car import corner_controller, load_full_car, simulate_full_car, state_space
+from dihw.vehicle.full_car import (
+    corner_controller,
+    load_full_car,
+    simulate_full_car,
+    simulate_full_car_metrics,
+    state_space,
+)
 from dihw.vehicle.full_car.compiled import PARALLEL_FROM
 from dihw.vehicle.handling.ten_dof import simulate_handling, step_steer
 
@@ -70,12 +83,13 @@ import sys, time
 c0 = time.process_time()
 import numpy as np
 sys.path.insert(0, {here!r})
-from vehicle_fullcar import CAR, _variant, simulate_full_car
+from vehicle_fullcar import CAR, _variant, simulate_full_car, simulate_full_car_metrics
 ctl, curve = _variant({name!r})
 road = np.zeros((12, 4))
 road[:, 0] = 0.1
+run = simulate_full_car_metrics if {metrics!r} else simulate_full_car
 c1 = time.process_time()
-simulate_full_car(CAR, road, 0.011, controller=ctl, damper_curve=curve, engine="compiled")
+run(CAR, road, 0.011, controller=ctl, damper_curve=curve, engine="compiled")
 print(time.process_time() - c1, c1 - c0)
 """
 
@@ -93,10 +107,10 @@ def first_calls() -> None:
     # in the benchmarks folder, so a checkout in the current directory cannot shadow it)
     tree = str(Path(dihw.__file__).resolve().parents[1])
     path = os.pathsep.join([tree, *filter(None, [os.environ.get("PYTHONPATH")])])
-    for name in VARIANTS:
+    for name, metrics in [(v, False) for v in VARIANTS] + [(VARIANTS[0], True)]:
         with tempfile.TemporaryDirectory() as cache:
             env = {**os.environ, "NUMBA_CACHE_DIR": cache, "PYTHONPATH": path}
-            code = _FIRST_CALL.format(here=here, name=name)
+            code = _FIRST_CALL.format(here=here, name=name, metrics=metrics)
             runs = [
                 subprocess.run(
                     [sys.executable, "-c", code],
@@ -109,8 +123,9 @@ def first_calls() -> None:
                 for _ in range(2)
             ]
         (cold, imports), (warm, _) = ([float(v) for v in r] for r in runs)
+        what = f"{name}, metrics only" if metrics else name
         print(
-            f"full car, {name} ({tree}): first call in a fresh process {cold:.1f} s CPU, empty "
+            f"full car, {what} ({tree}): first call in a fresh process {cold:.1f} s CPU, empty "
             f"numba cache, {warm:.2f} s with it filled ({cold / warm:.0f}x; imports "
             f"{imports:.1f} s CPU before it; load average {os.getloadavg()[0]:.1f})"
         )
@@ -165,6 +180,57 @@ def compiled_against_reference(n_batch: int) -> None:
             f"{rates['compiled'][1] / rates['reference'][1]:.0f}x CPU "
             f"(max difference {dev:.1e} m; load average {os.getloadavg()[0]:.1f})"
         )
+        metrics_only(name, ctl, curve, roads, rates["reference"][:2])
+
+
+def _timed(run):
+    """(wall s, CPU s, result) of one call."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    out = run()
+    return time.perf_counter() - w0, time.process_time() - c0, out
+
+
+def metrics_only(name: str, ctl, curve, roads: np.ndarray, reference: tuple) -> None:
+    """One variant's ride metrics without histories against the histories and their
+    reduction, on the same batch (three calls each), and the reference loop's rates
+    (sims per wall s, per CPU s) measured before on that batch."""
+    import os
+
+    from dihw.vehicle.full_car import FullCarMetrics
+
+    n_batch = roads.shape[0]
+    kw = dict(controller=ctl, damper_curve=curve, engine="compiled")
+    for warm in (1, PARALLEL_FROM):  # compile (or load) the metrics kernel
+        simulate_full_car_metrics(CAR, roads[:warm, :11], 0.01, **kw)
+    sums = [
+        _timed(lambda: simulate_full_car_metrics(CAR, roads, DURATION, DT, **kw)) for _ in range(3)
+    ]
+    hist = [
+        _timed(lambda: simulate_full_car(CAR, roads, DURATION, DT, **kw).metrics())
+        for _ in range(3)
+    ]
+    got, ref = sums[0][2], hist[0][2]
+    dev = max(
+        float(np.max(np.abs(getattr(got, f) - getattr(ref, f)) / np.abs(getattr(ref, f))))
+        for f in FullCarMetrics.__dataclass_fields__
+        if np.all(getattr(ref, f) > 0)
+    )
+    best, best_h = min(sums, key=lambda r: r[0]), min(hist, key=lambda r: r[0])
+    rates = ", ".join(f"{n_batch / w:.0f}" for w, _, _ in sums)
+    rates_h = ", ".join(f"{n_batch / w:.0f}" for w, _, _ in hist)
+    cpu = ", ".join(f"{1e3 * c / n_batch:.2f}" for _, c, _ in sums)
+    cpu_h = ", ".join(f"{1e3 * c / n_batch:.2f}" for _, c, _ in hist)
+    print(
+        f"full car, {name}, batch of {n_batch}, metrics only: best {n_batch / best[0]:.0f} "
+        f"sims/s (calls {rates} sims/s; {cpu} ms CPU per simulation); histories then "
+        f".metrics(): best {n_batch / best_h[0]:.0f} sims/s (calls {rates_h}; {cpu_h} ms CPU "
+        f"per simulation); ratio {best_h[0] / best[0]:.2f}x wall, "
+        f"{min(c for _, c, _ in hist) / min(c for _, c, _ in sums):.2f}x CPU (best of each); "
+        f"against the reference loop {n_batch / best[0] / reference[0]:.0f}x wall, "
+        f"{n_batch / min(c for _, c, _ in sums) / reference[1]:.0f}x CPU ("
+        f"largest relative difference of the metrics {dev:.1e}; load average "
+        f"{os.getloadavg()[0]:.1f})"
+    )
 
 
 def skyhook(t, s):

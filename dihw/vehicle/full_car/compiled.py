@@ -94,6 +94,9 @@ class CompiledRun:
     c, b : numpy.ndarray or None
         Under a law (with histories), each corner's damping (N·s/m) and inertance (kg) held
         over the step from each sample, (n_batch, n, 4); else None.
+    road : numpy.ndarray or None
+        On a sampled road (with histories), the heights interpolated at the samples,
+        (n_road, n, 4), m (one road for all members or one per member); else None.
     last : numpy.ndarray
         The state at the last sample, (n_batch, 14).
     sums : numpy.ndarray or None
@@ -108,6 +111,7 @@ class CompiledRun:
     a: np.ndarray | None
     c: np.ndarray | None
     b: np.ndarray | None
+    road: np.ndarray | None
     last: np.ndarray
     sums: np.ndarray | None
     law_bad: tuple[int, np.ndarray, np.ndarray] | None
@@ -193,7 +197,7 @@ def run_full_car_compiled(
         sample_weight = np.zeros(0)
         stage_z = np.moveaxis(stage_z, 2, 0)
         samples = np.moveaxis(samples, 1, 0)  # road-major, as the outputs
-    else:  # the kernel interpolates the samples too
+    else:  # the kernel interpolates the samples too (and records them with the histories)
         n = sample_index.shape[0]
         stage_z = np.zeros((1, 0, 6, 4))
         samples = np.zeros((1, 0, 4))
@@ -211,6 +215,7 @@ def run_full_car_compiled(
         sums = np.zeros((n_batch, len(SUMS)))
         if k_t is None:
             raise ValueError("the sums without histories need k_t")
+    out_road = np.empty((n_road, n, 4) if record and samples.shape[1] == 0 else (0, 0, 4))
     last = np.empty((n_batch, 14))
     law_bad = np.full(n_batch, -1, dtype=np.int64)  # first sample of a wrong c or b, or -1
     law_bad_cb = np.zeros((n_batch, 8))  # the four c and four b decided there
@@ -268,6 +273,7 @@ def run_full_car_compiled(
         out_a,
         out_c,
         out_b,
+        out_road,
         sums,
         last,
         law_bad,
@@ -291,6 +297,7 @@ def run_full_car_compiled(
         a=out_a if record else None,
         c=out_c if record and law is not None else None,
         b=out_b if record and law is not None else None,
+        road=out_road if out_road.shape[0] else None,
         last=last,
         sums=None if record else sums,
         law_bad=bad,
@@ -508,6 +515,7 @@ def _full_car_kernel_of(tabled: bool, controlled: bool, record: bool, cache: boo
         out_a,
         out_c,
         out_b,
+        out_road,
         sums,
         last,
         law_bad,
@@ -553,6 +561,8 @@ def _full_car_kernel_of(tabled: bool, controlled: bool, record: bool, cache: boo
                         zj[w] = (1.0 - wt) * rows[r, i_row, w] + wt * rows[r, i_row + one, w]
                     else:
                         zj[w] = samples[r, j, w]
+                    if record and sampled and r == np.uint64(m):  # each road once: its member, or 0
+                        out_road[r, j, w] = zj[w]
                 if controlled:
                     mask = 0
                     for w in range(4):

@@ -480,8 +480,8 @@ def _simulate(
             "corner laws of corner_controller",
         )
     if engine == "compiled" or (compiled and engine == "auto"):
-        # on a sampled road the kernel interpolates the heights from the road's rows; the
-        # samples are computed here only for the histories' road
+        # on a sampled road the kernel interpolates (and records) the heights at the samples
+        # and stages from the road's rows
         return _run_compiled(
             car,
             operator,
@@ -489,7 +489,7 @@ def _simulate(
             c_now,
             b_now,
             x,
-            zg(np.arange(n) * dt) if sampled and record else samples,
+            samples,
             None if sampled else all_stage_roads(),
             curves,
             dt,
@@ -584,7 +584,7 @@ def _run_compiled(
 ) -> FullCarResult | FullCarMetrics:
     """Table dampers and/or built-in corner laws on the compiled engine (the loop's answer);
     ``rows`` (n_road, n_rows, 4), m: a sampled road, interpolated at the samples and stages
-    in the kernel (``stage_z`` None; ``samples`` only for the histories' road, or None).
+    in the kernel (``stage_z`` and ``samples`` None).
     ``record``: the histories (FullCarResult), else the metrics (FullCarMetrics)."""
     n_batch = x.shape[0]
     tables = [] if curves is None else [f for f, _ in curves.groups]
@@ -656,7 +656,10 @@ def _run_compiled(
         raise SolverError("full-car simulation diverged (non-finite state); reduce dt")
     if not record:
         return _metrics_from_sums(run.sums, n)
-    road_hist = np.broadcast_to(samples, (n, n_batch, 4)).transpose(1, 0, 2)
+    if run.road is None:
+        road_hist = np.broadcast_to(samples, (n, n_batch, 4)).transpose(1, 0, 2)
+    else:  # the kernel's: one road per member, or one for all
+        road_hist = np.broadcast_to(run.road, (n_batch, n, 4))
     return FullCarResult(
         t=np.arange(n) * dt,
         q=out_x[..., :7],
