@@ -447,8 +447,8 @@ def _interpolate_rows(z_time: np.ndarray, s: np.ndarray, n_last: int) -> np.ndar
     nothing to compile).
 
     Computed in the road's own member-major layout and returned as a (len(s), n_batch, 4)
-    view of it, so that the compiled full car, which reads each member's heights as one
-    block, takes them without a transposing copy.
+    view of it (no transposing copy). The compiled full car interpolates a sampled road
+    itself, at the positions of :func:`sample_positions` and :func:`stage_positions`.
     """
     j = np.minimum(np.floor(s + 1e-9), n_last - 1)
     w = (s - j)[None, :, None]
