@@ -427,22 +427,29 @@ def _rhs(x, out, z, op_t, s_t, c, tabs, seg, tab_v, tab_f, tab_s, tlo, thi, tend
 @numba.njit(cache=True, inline="always")
 def _accumulate(acc, x, k0, z, s_map, s_t, k_t):
     # one sample's terms of SUMS, from the numbers the histories would hold: the state x,
-    # the accelerations k0[7:], the road z; δ and δ̇ summed in the order of q @ Sᵀ's terms
+    # the accelerations k0[7:], the road z. δ = S q and δ̇ = S q̇ with S = [−G | I]: the
+    # body's three terms, then the wheel's (S's zeros add nothing). Inlined (a called
+    # helper measured 1.5x slower); the peaks by comparisons, as the builtins max and abs
+    # added ~0.5 s to a cold compile
     for q in range(3):
         a = k0[7 + q]
         acc[q] += a * a
     for w in range(4):
         f = k_t[w] * (z[w] - x[3 + w])
         acc[3 + w] += f * f
-        d = 0.0
-        v = 0.0
-        for i in range(7):
-            d += s_map[w, i] * x[i]
-            v += x[7 + i] * s_t[i, w]
+        d = s_map[w, 0] * x[0] + s_map[w, 1] * x[1] + s_map[w, 2] * x[2] + x[3 + w]
+        v = x[7] * s_t[0, w] + x[8] * s_t[1, w] + x[9] * s_t[2, w] + x[10 + w]
         acc[7 + w] += d * d
-        acc[13] = max(acc[13], abs(v))
-    acc[11] = max(acc[11], abs(x[1]))
-    acc[12] = max(acc[12], abs(x[2]))
+        if v < 0.0:
+            v = -v
+        if v > acc[13]:
+            acc[13] = v
+    for q in range(1, 3):  # |roll|, |pitch|
+        v = x[q]
+        if v < 0.0:
+            v = -v
+        if v > acc[10 + q]:
+            acc[10 + q] = v
 
 
 def full_car_kernel(tabled: bool, controlled: bool, record: bool = True, cache: bool = True):
