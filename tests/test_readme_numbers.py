@@ -841,15 +841,17 @@ VEHICLE: dict[str, Entry] = {
     "668": Bench(_VEHICLE_ENGINE, "622, 668 and 554"),
     "374": Bench(_VEHICLE_ENGINE, "374 and 385"),
     "587": Bench(_VEHICLE_ENGINE, "587, 456 and 503"),
-    # the full car's ride metrics without histories (vehicle_fullcar.py, three runs, busy)
-    "1.52": Bench(_VEHICLE_FULLCAR, "1.52–1.55×"),  # passive with tables, against histories
-    "1.55": Bench(_VEHICLE_FULLCAR, "1.52–1.55×"),
-    "549": Bench(_VEHICLE_FULLCAR, "549–580 sims/s"),
-    "580": Bench(_VEHICLE_FULLCAR, "549–580 sims/s"),
-    "1.41": Bench(_VEHICLE_FULLCAR, "1.41–1.61×"),  # skyhook corners
-    "1.61": Bench(_VEHICLE_FULLCAR, "1.41–1.61×"),
-    "366": Bench(_VEHICLE_FULLCAR, "366–540 sims/s"),
-    "540": Bench(_VEHICLE_FULLCAR, "366–540 sims/s"),
+    # the full car's ride metrics without histories (vehicle_fullcar.py, four runs, busy)
+    "1.40": Bench(_VEHICLE_FULLCAR, "1.40–1.55×"),  # passive with tables, against histories
+    "1.55": Bench(_VEHICLE_FULLCAR, "1.40–1.55×"),
+    "612": Bench(_VEHICLE_FULLCAR, "612–613 sims/s"),
+    "613": Bench(_VEHICLE_FULLCAR, "612–613 sims/s"),
+    "549": Bench(_VEHICLE_FULLCAR, "549–580 in run 3"),
+    "580": Bench(_VEHICLE_FULLCAR, "549–580 in run 3"),
+    "1.41": Bench(_VEHICLE_FULLCAR, "1.41–1.98×"),  # skyhook corners
+    "1.98": Bench(_VEHICLE_FULLCAR, "1.41–1.98×"),
+    "366": Bench(_VEHICLE_FULLCAR, "366–675 sims/s"),
+    "675": Bench(_VEHICLE_FULLCAR, "366–675 sims/s"),
     "11.0": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),  # rounded
     "11.5": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),
     "9.7": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
