@@ -24,7 +24,13 @@ Measured (5 s at 1 ms, fixed-step DP5, the study's settings):
    reference (and their largest difference), then a metrics-only batch of skyhook,
    groundhook and hybrid at 100 values of L/R each; then the same with a saturating
    L(i) (:class:`~dihw.vehicle.coil_driver.InductanceTable`, L(0)/R as before, falling
-   to a quarter at 2 A), against the constant-L batch in the same run.
+   to a quarter at 2 A), against the constant-L batch in the same run;
+6. every law and layout (``every``): each built-in law (the study's case aliases are the
+   same laws) on each layout (parallel, gear k_gr = −2 with a 2 kg gear mass, a first-order
+   series node, an inertial node) with a table damper and with a linear one, on the ISO
+   road: the variant kernel's CPU time per simulation serially and the rate of a threaded
+   batch of 1 000 (best of three calls), against the general kernel on each layout's
+   passive rows in the same run.
 
 Run from the repository root (numbers in benchmarks/README.md)::
 
@@ -32,6 +38,7 @@ Run from the repository root (numbers in benchmarks/README.md)::
     python benchmarks/vehicle_engine.py kernels  # 0. only
     python benchmarks/vehicle_engine.py first    # 4. only
     python benchmarks/vehicle_engine.py coil     # 5. only
+    python benchmarks/vehicle_engine.py every    # 6. only
 """
 
 from __future__ import annotations
@@ -57,7 +64,7 @@ from dihw.vehicle.controllers import CONTROLLERS, make_controller
 from dihw.vehicle.damper_curve import ForceVelocityTable
 from dihw.vehicle.full_car import load_full_car, simulate_full_car
 from dihw.vehicle.quarter_car import compiled
-from dihw.vehicle.quarter_car.model import QuarterCar, SeriesBranch
+from dihw.vehicle.quarter_car.model import GearMechanism, QuarterCar, SeriesBranch
 from dihw.vehicle.quarter_car.simulate import (
     QuarterCarCase,
     case_metrics,
@@ -194,6 +201,54 @@ def kernels(n_serial: int = 40, n_batch: int = 1000) -> None:
     for spec, label in ((0, "general kernel"), (1, "variant kernel")):
         (w0, c0), (w1, c1) = cold[spec]
         print(f"   {label:<16} {w0:5.1f} s ({c0:.1f} s) / {w1:.1f} s ({c1:.1f} s)")
+
+
+#: The layouts of section 6: (name, series branch, gear).
+EVERY_LAYOUT = {
+    "parallel": (None, None),
+    "gear k_gr=-2": (None, GearMechanism(k_gr=-2.0, m_gr=2.0)),
+    "first-order node": (SeriesBranch(k1=2e4, c1=900.0, k2=5e3, c2=400.0), None),
+    "inertial node": (SeriesBranch(c1=900.0, b2=12.0, k2=5e3), None),
+}
+
+
+def every_law_and_layout(n_serial: int = 40, n_batch: int = 1000) -> None:
+    """Section 6: every built-in law on every layout, table and linear damper."""
+    laws = [name for name in sorted(CONTROLLERS) if not name.startswith("case")]
+    print(
+        f"6. every law and layout: variant kernel, CPU ms per 5 s simulation (serial, batch "
+        f"of {n_serial}, best of 3) and a threaded batch of {n_batch} "
+        f"({numba.config.NUMBA_NUM_THREADS} threads, sims/s, best of 3 calls)"
+    )
+    short = []
+    for layout, (branch, gear) in EVERY_LAYOUT.items():
+        for damper in ("table", "linear"):
+
+            def car(n, branch=branch, gear=gear, damper=damper):
+                curve = EDDY if damper == "table" else None
+                b = np.linspace(0.0, 20.0, n)
+                return QuarterCar(b=b, damper_curve=curve, branch=branch, gear=gear)
+
+            base = _kernel_inputs(car(n_serial), "passive")
+            compiled.run_compiled(*base, record=False, specialise=False)
+            general = _cpu(lambda a=base: compiled.run_compiled(*a, record=False, specialise=False))
+            general = 1e3 * general / n_serial
+            print(f"   {layout}, {damper} damper (general kernel, passive: {general:.2f} ms)")
+            for law in laws:
+                args = _kernel_inputs(car(n_serial), law)
+                compiled.run_compiled(*args, record=False)  # compile / load
+                cpu = 1e3 * _cpu(lambda a=args: compiled.run_compiled(*a, record=False)) / n_serial
+                big = _kernel_inputs(car(n_batch), law)
+                compiled.run_compiled(*big, record=False)
+                wall = _timed(lambda a=big: compiled.run_compiled(*a, record=False), repeat=3)
+                rate = n_batch / wall
+                if rate < 5000:
+                    short.append(f"{layout}/{damper}/{law}")
+                print(
+                    f"     {law:<28}{cpu:6.3f} ms ({general / cpu:4.1f}x the general kernel)"
+                    f"{rate:8.0f} sims/s{'' if rate >= 5000 else '  < 5 000'}"
+                )
+    print(f"   below 5 000 sims/s: {len(short)} of {len(laws) * 8}: {', '.join(short) or 'none'}")
 
 
 FIRST_CALL_KERNEL = """
@@ -427,6 +482,9 @@ def main() -> None:
     if sys.argv[1:] == ["kernels"]:
         kernels()
         return
+    if sys.argv[1:] == ["every"]:
+        every_law_and_layout()
+        return
     kernels()
     first_call()
     first_call(controlled=True)
@@ -434,6 +492,7 @@ def main() -> None:
     quarter_car_batch()
     full_car_batch()
     coil_laws()
+    every_law_and_layout()
 
 
 if __name__ == "__main__":

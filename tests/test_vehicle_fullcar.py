@@ -120,12 +120,13 @@ def test_load_file_errors(tmp_path):
 def test_one_full_car_loader_for_package_and_module(repo_root):
     import dihw.vehicle
     import dihw.vehicle.full_car
+    from dihw.vehicle.quarter_car import design_file  # imported here: the package is lazy
 
     assert dihw.vehicle.load_full_car is dihw.vehicle.full_car.load_full_car
     car = dihw.vehicle.load_full_car(repo_root / "designs" / "full_car.toml")
     assert isinstance(car, FullCar)
     assert car.m_u.tolist() == [40.5, 40.5, 45.4, 45.4]
-    assert not hasattr(dihw.vehicle.quarter_car.design_file, "FullCarParameters")
+    assert not hasattr(design_file, "FullCarParameters")
 
 
 @pytest.mark.parametrize(
