@@ -176,6 +176,21 @@ class PotholeRoad(Road):
         return np.where((x >= self.position) & (x <= self.position + self.length), -self.depth, 0.0)
 
 
+def _one_blas_thread() -> Any:
+    """BLAS limited to one thread for a road's products.
+
+    A threaded OpenBLAS product leaves its worker threads spinning for a while after it
+    returns (~0.1 s), and the compiled engines start their kernels' threads right after
+    sampling the road: on the 2-core machine the spinning threads took a core from them,
+    doubling the CPU time of a quarter-car batch run just after its road was sampled
+    (0.75 → 1.43 ms per simulation, measured in one process). These products are small
+    enough that one thread loses nothing (as dihw.fem.problem limits its solves).
+    """
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 @dataclass(frozen=True)
 class SinusoidSumRoad(Road):
     """z_g(x) = Σ a_i cos(2π n_i x + φ_i): n_i cycle/m, a_i m, φ_i rad."""
@@ -190,9 +205,10 @@ class SinusoidSumRoad(Road):
         out = np.empty_like(flat)
         omega = 2 * np.pi * self.wavenumbers
         step = max(1, 2_000_000 // max(1, omega.size))  # bound the temporary matrix
-        for i in range(0, flat.size, step):
-            arg = np.multiply.outer(flat[i : i + step], omega) + self.phases
-            out[i : i + step] = np.cos(arg) @ self.amplitudes
+        with _one_blas_thread():
+            for i in range(0, flat.size, step):
+                arg = np.multiply.outer(flat[i : i + step], omega) + self.phases
+                out[i : i + step] = np.cos(arg) @ self.amplitudes
         return out.reshape(x.shape)
 
     def sample_uniform(self, x0: float, dx: float, count: int) -> np.ndarray:
@@ -235,7 +251,8 @@ class SinusoidSumRoad(Road):
         theta = np.multiply.outer(omega, block_start) + self.phases[:, None]  # (K, g·blocks)
         amp = self.amplitudes[:, None]
         outer = np.concatenate([amp * np.cos(theta), amp * np.sin(theta)], axis=0)
-        z = (inner @ outer).reshape(m, starts.size, blocks)  # [i', grid, block]
+        with _one_blas_thread():
+            z = (inner @ outer).reshape(m, starts.size, blocks)  # [i', grid, block]
         return z.transpose(1, 2, 0).reshape(starts.size, blocks * m)[:, :count]
 
     def variance(self) -> float:
