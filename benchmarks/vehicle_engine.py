@@ -248,7 +248,9 @@ def every_law_and_layout(n_serial: int = 40, n_batch: int = 1000) -> None:
                     f"     {law:<28}{cpu:6.3f} ms ({general / cpu:4.1f}x the general kernel)"
                     f"{rate:8.0f} sims/s{'' if rate >= 5000 else '  < 5 000'}"
                 )
-    print(f"   below 5 000 sims/s: {len(short)} of {len(laws) * 8}: {', '.join(short) or 'none'}")
+    groups = sorted({s.rsplit("/", 1)[0] for s in short})
+    counts = ", ".join(f"{g} {sum(s.startswith(g + '/') for s in short)}" for g in groups)
+    print(f"   below 5 000 sims/s: {len(short)} of {len(laws) * 8} ({counts or 'none'})")
 
 
 FIRST_CALL_KERNEL = """

@@ -794,43 +794,19 @@ def _rhs_inertial(x, zg, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
     return (v_s, v_u, acc0, acc1, v_y, acc2), j
 
 
-def _axpy(x, a, k, kind):
-    """x + a k on the 6-tuple states, as the reference's xs + (h a) k, on the layout's own
-    rows (``kind``: 0 none, 1 first-order node, 2 inertial node; compiled by its overload)."""
-    raise NotImplementedError("compiled only")
-
-
-@overload(_axpy, prefer_literal=True)
-def _axpy_overload(x, a, k, kind):
-    # a layout without a node keeps rows 4–5 at the exact zeros they start from (its
-    # derivative's rows there are 0.0), so only its own rows are summed: the same numbers,
-    # a third fewer operations per stage
-    def plain(x, a, k, kind):
-        return (x[0] + a * k[0], x[1] + a * k[1], x[2] + a * k[2], x[3] + a * k[3], x[4], x[5])
-
-    def first_order(x, a, k, kind):
-        return (
-            x[0] + a * k[0],
-            x[1] + a * k[1],
-            x[2] + a * k[2],
-            x[3] + a * k[3],
-            x[4] + a * k[4],
-            x[5],
-        )
-
-    def every_row(x, a, k, kind):
-        return (
-            x[0] + a * k[0],
-            x[1] + a * k[1],
-            x[2] + a * k[2],
-            x[3] + a * k[3],
-            x[4] + a * k[4],
-            x[5] + a * k[5],
-        )
-
-    if isinstance(kind, types.IntegerLiteral):
-        return (plain, first_order, every_row)[kind.literal_value]
-    return every_row  # the general kernel: rows a layout leaves at zero stay 0.0 + a·0.0
+@numba.njit(**_HELPER)
+def _axpy(x, a, k):
+    # x + a k on 6-tuples, as the reference's xs + (h a) k, every row (summing only a
+    # layout's own, through a literal overload, saved ~3 % of a simulation and added
+    # 1.2-1.4 s to the cold compile of two variants, measured)
+    return (
+        x[0] + a * k[0],
+        x[1] + a * k[1],
+        x[2] + a * k[2],
+        x[3] + a * k[3],
+        x[4] + a * k[4],
+        x[5] + a * k[5],
+    )
 
 
 @numba.njit(**_HELPER)
@@ -1085,32 +1061,18 @@ def _design_loop(
         z0 = z_stage[r, i, 0]
         if z0 != zg:
             k0, j = _rhs(x, z0, m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(x, a10, k0, kind)
+        xs = _axpy(x, a10, k0)
         k1, j = _rhs(xs, z_stage[r, i, 1], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(_axpy(x, a20, k0, kind), a21, k1, kind)
+        xs = _axpy(_axpy(x, a20, k0), a21, k1)
         k2, j = _rhs(xs, z_stage[r, i, 2], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(_axpy(_axpy(x, a30, k0, kind), a31, k1, kind), a32, k2, kind)
+        xs = _axpy(_axpy(_axpy(x, a30, k0), a31, k1), a32, k2)
         k3, j = _rhs(xs, z_stage[r, i, 3], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(
-            _axpy(_axpy(_axpy(x, a40, k0, kind), a41, k1, kind), a42, k2, kind), a43, k3, kind
-        )
+        xs = _axpy(_axpy(_axpy(_axpy(x, a40, k0), a41, k1), a42, k2), a43, k3)
         k4, j = _rhs(xs, z_stage[r, i, 4], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
-        xs = _axpy(
-            _axpy(
-                _axpy(_axpy(_axpy(x, a50, k0, kind), a51, k1, kind), a52, k2, kind), a53, k3, kind
-            ),
-            a54,
-            k4,
-            kind,
-        )
+        xs = _axpy(_axpy(_axpy(_axpy(_axpy(x, a50, k0), a51, k1), a52, k2), a53, k3), a54, k4)
         k5, j = _rhs(xs, z_stage[r, i, 5], m, cr, kind, use_table, gear, tv, tf, ts, lo, hi, e, j)
         # DP5's b_1 is 0; the reference skips it too
-        x = _axpy(
-            _axpy(_axpy(_axpy(_axpy(x, b0, k0, kind), b2, k2, kind), b3, k3, kind), b4, k4, kind),
-            b5,
-            k5,
-            kind,
-        )
+        x = _axpy(_axpy(_axpy(_axpy(_axpy(x, b0, k0), b2, k2), b3, k3), b4, k4), b5, k5)
     sums[d, 0] = s_acc
     sums[d, 1] = s_tyre
     sums[d, 2] = s_defl
