@@ -771,60 +771,13 @@ VEHICLE: dict[str, Entry] = {
     "1e-9": Asserted("test_vehicle_compiled.py::_compare", "1e-9"),
     "2": Input("the 2-core machine"),
     "5 000": Input("the issue's aim, simulations/s"),
-    # issue 14's variant kernels, law-free passive groups and division-free stages (section 0
     # of vehicle_engine.py, load 1.7-2.1, and the same-process comparison with the kernel before)
-    "1.7": Bench(_VEHICLE_ENGINE, "load 1.7–2.1"),
-    "2.1": Bench(_VEHICLE_ENGINE, "load 1.7–2.1"),
-    "0.30": Bench(_VEHICLE_ENGINE, "0.36 / 0.30 ms"),  # kernel CPU per simulation, linear
-    "0.36": Bench(_VEHICLE_ENGINE, "0.36 / 0.30 ms"),  # passive with a table; skyhook linear
-    "0.44": Bench(_VEHICLE_ENGINE, "0.44 ms each"),  # laws with a table
-    "6.7": Bench(_VEHICLE_ENGINE, "6.7–6.8×"),  # ratio to the general kernel
-    "9.8": Bench(_VEHICLE_ENGINE, "9.8×"),
-    "1.57": Bench(_VEHICLE_ENGINE, "1.57×"),  # to the kernel before, same process
-    "2.14": Bench(_VEHICLE_ENGINE, "2.14×"),
-    "5 600": Bench(_VEHICLE_ENGINE, "~5 600/s"),  # estimates from CPU time, two idle cores
-    "4 500": Bench(_VEHICLE_ENGINE, "~4 500–4 800/s"),
-    "4 800": Bench(_VEHICLE_ENGINE, "~4 500–4 800/s"),
-    "3 338": Bench(_VEHICLE_ENGINE, "3 338"),  # threaded batch of 1 000 on the shared machine
-    "2 689": Bench(_VEHICLE_ENGINE, "2 689"),
     "3.0": Bench(_VEHICLE_ENGINE, "3.0 ms"),  # one simulation with histories
-    "1133": Bench(_VEHICLE_ENGINE, "1133×"),
-    "3.2": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),  # first call, empty cache, passive car
-    "5.5": Bench(_VEHICLE_ENGINE, "3.2–5.5 s"),
-    "8.5": Bench(_VEHICLE_ENGINE, "8.5 s (8.5 s)"),  # the same, general kernel
-    "6.8": Bench(_VEHICLE_ENGINE, "6.8 s wall"),  # first call under a law, 4.7-6.8
-    "4.7": Bench(_VEHICLE_ENGINE, "measured 4.7, 4.9 and 6.0 s"),
     # the compiled full car, batch of 128 (benchmarks/vehicle_fullcar.py, vectorised kernel)
     "128": Bench(_VEHICLE_FULLCAR, "batch of 128"),
-    "222": Bench(_VEHICLE_FULLCAR, "222–399 sims/s"),
-    "488": Bench(_VEHICLE_FULLCAR, "426–488 on skyhook"),
-    "494": Bench(_VEHICLE_FULLCAR, "494–654 sims/s"),
-    "940": Bench(_VEHICLE_FULLCAR, "444–940 sims/s"),
-    "225": Bench(_VEHICLE_FULLCAR, "225–485 sims/s"),
-    "493": Bench(_VEHICLE_FULLCAR, "377–493 sims/s"),
-    "0.9": Input("load average 0.9–1.0 of the paired full-car runs"),
-    "1.0": Bench(_VEHICLE_FULLCAR, "0.9–1.0"),
-    "1.3": Bench(_VEHICLE_FULLCAR, "load 1.3–1.8"),
-    "1.8": Bench(_VEHICLE_FULLCAR, "load 1.3–1.8"),
-    "12": Bench(_VEHICLE_FULLCAR, "10 of the 12 batch calls"),
-    "1.9": Bench(_VEHICLE_FULLCAR, "(1.9–3.4 ms)"),
-    "4.6": Bench(_VEHICLE_FULLCAR, "2.9–4.6 ms of CPU"),
-    "1.42": Bench(_VEHICLE_FULLCAR, "1.42–1.43×"),
-    "1.80": Bench(_VEHICLE_FULLCAR, "1.75–1.80×"),
-    "16": Bench(_VEHICLE_FULLCAR, "16–19× wall"),
-    "19": Bench(_VEHICLE_FULLCAR, "16–19× wall"),
-    "3.68": Bench(_VEHICLE_FULLCAR, "3.68–4.16 s"),
-    "4.16": Bench(_VEHICLE_FULLCAR, "3.68–4.16 s"),
-    "3.35": Bench(_VEHICLE_FULLCAR, "3.35–3.42 s"),
-    "3.42": Bench(_VEHICLE_FULLCAR, "3.35–3.42 s"),
     "500": Input("the issue's aim for the full car, simulations/s"),
-    "36.7": Bench("pipeline_example.py", "36.7 s"),
-    "12.8": Bench("pipeline_example.py", "12.8 s"),
-    "21.5": Bench("pipeline_example.py", "21.5 s"),
     "15": Input("the issue's aim for the main job cold, s"),
-    # re-measured with all of issue 14 merged, on the idle machine
-    "0.8": Bench(_VEHICLE_ENGINE, "load 0.8–1.1"),
-    "1.1": Bench(_VEHICLE_ENGINE, "load 0.8–1.1"),
+    # re-measured with all of issue 14 merged, on the idle machine (the host's fast phase)
     "1 000": Input("designs in the threaded batch"),
     "7 088": Bench(_VEHICLE_ENGINE, "passive linear 7 088–7 208"),  # five calls each
     "7 208": Bench(_VEHICLE_ENGINE, "passive linear 7 088–7 208"),
@@ -834,30 +787,38 @@ VEHICLE: dict[str, Entry] = {
     "4 911": Bench(_VEHICLE_ENGINE, "4 911 (0.40 ms)"),
     "4.3": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
     "4.5": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
-    # the full car's batch of 128 over three runs (the idle machine)
-    "588": Bench(_VEHICLE_ENGINE, "390 and 399 / 588 and 768 / 587 and 664"),
-    "779": Bench(_VEHICLE_ENGINE, "777, 762 and 779"),
-    "526": Bench(_VEHICLE_ENGINE, "584 and 526"),
-    "668": Bench(_VEHICLE_ENGINE, "622, 668 and 554"),
-    "374": Bench(_VEHICLE_ENGINE, "374 and 385"),
-    "587": Bench(_VEHICLE_ENGINE, "587, 456 and 503"),
-    # the full car's ride metrics without histories (vehicle_fullcar.py, four runs, busy)
-    "1.40": Bench(_VEHICLE_FULLCAR, "1.40–1.55×"),  # passive with tables, against histories
-    "1.55": Bench(_VEHICLE_FULLCAR, "1.40–1.55×"),
-    "612": Bench(_VEHICLE_FULLCAR, "612–613 sims/s"),
-    "613": Bench(_VEHICLE_FULLCAR, "612–613 sims/s"),
-    "549": Bench(_VEHICLE_FULLCAR, "549–580 in run 3"),
-    "580": Bench(_VEHICLE_FULLCAR, "549–580 in run 3"),
-    "1.41": Bench(_VEHICLE_FULLCAR, "1.41–1.98×"),  # skyhook corners
-    "1.98": Bench(_VEHICLE_FULLCAR, "1.41–1.98×"),
-    "366": Bench(_VEHICLE_FULLCAR, "366–675 sims/s"),
-    "675": Bench(_VEHICLE_FULLCAR, "366–675 sims/s"),
+    # README's main job cold, the fast phase
     "11.0": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),  # rounded
     "11.5": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),
     "9.7": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
     "10.3": Bench("pipeline_example.py", "| 2 | 10.3 s, 15.8 s CPU"),
     "15.1": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
     "15.4": Bench("pipeline_example.py", "| 2 | 10.3 s, 15.8 s CPU | 15.4 s"),
+    # the fifth session: shorter stages, every law on every layout, the host's two phases
+    "0.31": Bench(_VEHICLE_ENGINE, "0.31–0.41 ms on the parallel"),
+    "0.41": Bench(_VEHICLE_ENGINE, "0.31–0.41 ms on the parallel"),
+    "0.37": Bench(_VEHICLE_ENGINE, "0.37–0.44 ms on the gear"),
+    "0.60": Bench(_VEHICLE_ENGINE, "0.49–0.60 ms with"),
+    "0.4": Input("the CPU time per simulation at which two cores give 5 000/s, ms"),
+    "0.70": Bench(_VEHICLE_ENGINE, "0.70–0.75"),  # A/B ratios against the kernel before
+    "0.97": Bench(_VEHICLE_ENGINE, "0.96–0.97"),
+    "2.1": Bench(_VEHICLE_ENGINE, "2.1–9.6×"),  # variant kernels against the general one
+    "9.6": Bench(_VEHICLE_ENGINE, "2.1–9.6×"),
+    "133": Bench(_VEHICLE_ENGINE, "133 of 136"),
+    "136": Bench(_VEHICLE_ENGINE, "136 combinations"),
+    "5.3": Bench(_VEHICLE_ENGINE, "5.3 s for a passive car and 5.7 s"),  # first call, slow
+    "5.7": Bench(_VEHICLE_ENGINE, "5.3 s for a passive car and 5.7 s"),
+    "663": Bench(_VEHICLE_FULLCAR, "678, 695, 663"),  # metrics only, batch of 128
+    "695": Bench(_VEHICLE_FULLCAR, "678, 695, 663"),
+    "609": Bench(_VEHICLE_FULLCAR, "663, 622, 609"),
+    "473": Bench(_VEHICLE_FULLCAR, "473, 537, 579"),
+    "579": Bench(_VEHICLE_FULLCAR, "473, 537, 579"),
+    "8": Bench(_VEHICLE_FULLCAR, "8 calls of 9"),
+    "9": Bench(_VEHICLE_FULLCAR, "8 calls of 9"),
+    "412": Bench(_VEHICLE_FULLCAR, "431, 429, 412"),  # the histories batch, same run
+    "633": Bench(_VEHICLE_FULLCAR, "571, 583, 633"),
+    "13.8": Bench("pipeline_example.py", "15.3, 13.8 and 16.6 s"),  # main job cold, slow
+    "18.2": Bench("pipeline_example.py", "18.2, 17.4, 15.2, 17.0 s"),
     "0.5": Approx("full car against the exact delayed answer, measured once (asserted < 3 %)"),
     "3": Asserted(
         "test_vehicle_fullcar_roads.py::test_random_road_rms_matches_the_exact_delayed_two_track_answer",
