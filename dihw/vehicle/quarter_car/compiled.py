@@ -77,7 +77,7 @@ from dihw.vehicle.compiled_laws import (
 from dihw.vehicle.compiled_table import table_arrays, table_force
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
-from dihw.vehicle.quarter_car.model import QuarterCar, node_coefficients
+from dihw.vehicle.quarter_car.model import QuarterCar, inertial_node_inverse, node_coefficients
 
 __all__ = [
     "COIL_RECORDED",
@@ -525,9 +525,10 @@ def _interp(x, v, f, lo, hi):
     return out
 
 
-# the reference's own coefficients, compiled (not on disk: its code reaches the disk inside
-# each variant kernel)
+# the reference's own series-node terms, compiled (not on disk: their code reaches the disk
+# inside each variant kernel)
 _node_coefficients = numba.njit(**(_HELPER | {"cache": False}))(node_coefficients)
+_inertial_node_inverse = numba.njit(**(_HELPER | {"cache": False}))(inertial_node_inverse)
 
 
 @numba.njit(**_HELPER)
@@ -612,17 +613,7 @@ def _node_terms_overload(kind, cr, m11, m12, m22):
         return (yc[0], yc[1], yc[2], yc[3], yc[4], bc[0], bc[1], bc[2], bc[3], bc[4])
 
     def inertial(kind, cr, m11, m12, m22):
-        b1, b2 = cr[10], cr[13]
-        a00, a01, a02 = m11 + b2, m12, -b2
-        a11, a12, a22 = m22 + b1, -b1, b1 + b2
-        c00 = a11 * a22 - a12 * a12
-        c01 = a02 * a12 - a01 * a22
-        c02 = a01 * a12 - a02 * a11
-        det3 = a00 * c00 + a01 * c01 + a02 * c02
-        i00, i01, i02 = c00 / det3, c01 / det3, c02 / det3
-        i11 = (a00 * a22 - a02 * a02) / det3
-        i12 = (a01 * a02 - a00 * a12) / det3
-        i22 = (a00 * a11 - a01 * a01) / det3
+        i00, i01, i02, i11, i12, i22 = _inertial_node_inverse(m11, m12, m22, cr[10], cr[13])
         return (0.0, i00, i01, i02, i11, i12, i22, i00 - i01, i01 - i11, i02 - i12)
 
     def either(kind, cr, m11, m12, m22):

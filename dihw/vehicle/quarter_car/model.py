@@ -25,6 +25,7 @@ __all__ = [
     "as_batch",
     "check_gear_ratio",
     "critical_stiffness",
+    "inertial_node_inverse",
     "node_coefficients",
     "ride_optimal_damping",
 ]
@@ -289,3 +290,39 @@ def node_coefficients(k1: Any, c1: Any, k2: Any, c2: Any) -> tuple[tuple, tuple]
     rate = (p * k1, p * k2, p * c1, p * c2, p * (k1 + k2))
     force = (c2p * k1, -(k2 * c1) * p, c2p * c1, -(c2 * c1) * p, p * (k2 * c1 - c2 * k1))
     return rate, force
+
+
+def inertial_node_inverse(m11: Any, m12: Any, m22: Any, b1: Any, b2: Any) -> tuple:
+    """The inverse of an inertial series node's 3×3 mass matrix, by its cofactors.
+
+    The matrix on (z_s, z_u, y) is [[m11 + b2, m12, −b2], [m12, m22 + b1, −b1],
+    [−b2, −b1, b1 + b2]] (m11, m12, m22 the 2×2 car's, the gear's included); it is
+    symmetric positive definite, so its cofactor inverse is as accurate as a pivoted
+    solve to rounding, and one inverse serves every stage of a step.
+
+    Parameters
+    ----------
+    m11, m12, m22 : float or ndarray
+        The car's mass matrix entries, kg.
+    b1, b2 : float or ndarray
+        The branch's inertances, kg (b1 + b2 > 0).
+
+    Returns
+    -------
+    tuple
+        Its six entries (1/kg): (0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2).
+    """
+    a00, a01, a02 = m11 + b2, m12, -b2
+    a11, a12, a22 = m22 + b1, -b1, b1 + b2
+    c00 = a11 * a22 - a12 * a12
+    c01 = a02 * a12 - a01 * a22
+    c02 = a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    return (
+        c00 / det,
+        c01 / det,
+        c02 / det,
+        (a00 * a22 - a02 * a02) / det,
+        (a01 * a02 - a00 * a12) / det,
+        (a00 * a11 - a01 * a01) / det,
+    )

@@ -33,7 +33,12 @@ from dihw.vehicle.coil_driver import CoilControlled
 from dihw.vehicle.controllers import Controller, Passive, Sample, Setting
 from dihw.vehicle.dp5 import dp5_step
 from dihw.vehicle.quarter_car import compiled as compiled_engine
-from dihw.vehicle.quarter_car.model import GearMechanism, QuarterCar, node_coefficients
+from dihw.vehicle.quarter_car.model import (
+    GearMechanism,
+    QuarterCar,
+    inertial_node_inverse,
+    node_coefficients,
+)
 from dihw.vehicle.quarter_car.time_grid import (
     grid_heights,
     stage_heights,
@@ -177,22 +182,12 @@ def suspension_derivative(p: CarArrays, x: np.ndarray, z_g: np.ndarray, s: Setti
     y, v_y = x[4], x[5]
     f1 = br["k1"] * (z_u - y) + br["c1"] * (v_u - v_y)
     f2 = br["k2"] * (y - z_s) + br["c2"] * (v_y - v_s)
-    b1, b2 = br["b1"], br["b2"]
-    # the 3×3 mass matrix (symmetric positive definite) inverted by its cofactors, and the
-    # accelerations M⁻¹ (f_main + f2, f_tyre − f_main − f1, f1 − f2) with the f_main terms
-    # gathered last: the inverse is constant over a step, so the compiled engine, which
-    # repeats these operations, computes it once a step, and a stage's accelerations wait
-    # for the damper by one product and one sum only
-    a00, a01, a02 = m11 + b2, m12, -b2
-    a11, a12, a22 = m22 + b1, -b1, b1 + b2
-    c00 = a11 * a22 - a12 * a12
-    c01 = a02 * a12 - a01 * a22
-    c02 = a01 * a12 - a02 * a11
-    det = a00 * c00 + a01 * c01 + a02 * c02
-    i00, i01, i02 = c00 / det, c01 / det, c02 / det
-    i11 = (a00 * a22 - a02 * a02) / det
-    i12 = (a01 * a02 - a00 * a12) / det
-    i22 = (a00 * a11 - a01 * a01) / det
+    # the 3×3 mass matrix inverted by its cofactors, and the accelerations
+    # M⁻¹ (f_main + f2, f_tyre − f_main − f1, f1 − f2) with the f_main terms gathered last:
+    # the inverse is constant over a step, so the compiled engine, which repeats these
+    # operations, computes it once a step, and a stage's accelerations wait for the damper
+    # by one product and one sum only
+    i00, i01, i02, i11, i12, i22 = inertial_node_inverse(m11, m12, m22, br["b1"], br["b2"])
     rest = f_tyre - f1
     node = f1 - f2
     out[2] = (i00 * f2 + i01 * rest + i02 * node) + (i00 - i01) * f_main
