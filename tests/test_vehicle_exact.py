@@ -19,6 +19,8 @@ from dihw.vehicle.quarter_car.model import (
     QuarterCar,
     SeriesBranch,
     critical_stiffness,
+    inertial_node_inverse,
+    node_coefficients,
     ride_optimal_damping,
 )
 from dihw.vehicle.quarter_car.simulate import simulate_quarter_car
@@ -140,3 +142,29 @@ def test_step_response_on_jittery_timestamps_is_exact_at_each_time():
     assert zu[-1] == pytest.approx(
         (expm(lin.a[0] * 4.0) @ (0.1 * lin.b[0]))[lin.body] + 0.1, rel=1e-9, abs=1e-13
     )
+
+
+def test_series_node_terms_equal_their_definitions():
+    # the first-order node: ẏ solves the node's balance, and the coefficients' force is
+    # k2 (y − z_s) + c2 (ẏ − ż_s) of that ẏ (random branches and states, N/m, N·s/m, m, m/s)
+    rng = np.random.default_rng(3)
+    k1, c1, k2, c2 = rng.uniform([0, 100, 0, 0], [4e4, 3e3, 2e4, 3e3], size=(200, 4)).T
+    z_u, z_s, v_u, v_s, y = rng.normal(0, [0.05, 0.05, 0.5, 0.5, 0.05], size=(200, 5)).T
+    rate, force = node_coefficients(k1, c1, k2, c2)
+    state = (z_u, z_s, v_u, v_s)
+    y_dot = sum(r * s for r, s in zip(rate[:4], state, strict=True)) - rate[4] * y
+    balance = k1 * (z_u - y) + c1 * (v_u - y_dot) - (k2 * (y - z_s) + c2 * (y_dot - v_s))
+    scale = np.abs(k1 * z_u) + np.abs(c1 * v_u) + np.abs(k2 * y) + np.abs(c2 * v_s)
+    assert np.max(np.abs(balance) / scale) < 1e-13
+    f = sum(b * s for b, s in zip(force[:4], state, strict=True)) + force[4] * y
+    np.testing.assert_allclose(f, k2 * (y - z_s) + c2 * (y_dot - v_s), rtol=1e-12, atol=1e-9)
+    # the inertial node's inverse against LAPACK's, down to b1 + b2 = 0.01 kg (kg)
+    for b1, b2 in ((0.0, 12.0), (5.0, 5.0), (0.005, 0.005)):
+        m11, m12, m22 = 320.0 + 10.0, -10.0, 45.0 + 10.0  # the car's, b = 10 kg
+        inv = inertial_node_inverse(m11, m12, m22, b1, b2)
+        mass = np.array([[m11 + b2, m12, -b2], [m12, m22 + b1, -b1], [-b2, -b1, b1 + b2]])
+        ref = np.linalg.inv(mass)
+        got = np.array(
+            [[inv[0], inv[1], inv[2]], [inv[1], inv[3], inv[4]], [inv[2], inv[4], inv[5]]]
+        )
+        np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-14 * np.abs(ref).max())

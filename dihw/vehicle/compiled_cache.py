@@ -46,7 +46,7 @@ ENGINE_SOURCES = (
     "dihw.vehicle.compiled_laws",
     "dihw.vehicle.compiled_table",
     "dihw.vehicle.quarter_car.compiled",
-    "dihw.vehicle.quarter_car.model",  # node_coefficients
+    "dihw.vehicle.quarter_car.model",  # node_coefficients, inertial_node_inverse
     "dihw.vehicle.full_car.compiled",
 )
 

@@ -296,9 +296,10 @@ def inertial_node_inverse(m11: Any, m12: Any, m22: Any, b1: Any, b2: Any) -> tup
     """The inverse of an inertial series node's 3×3 mass matrix, by its cofactors.
 
     The matrix on (z_s, z_u, y) is [[m11 + b2, m12, −b2], [m12, m22 + b1, −b1],
-    [−b2, −b1, b1 + b2]] (m11, m12, m22 the 2×2 car's, the gear's included); it is
-    symmetric positive definite, so its cofactor inverse is as accurate as a pivoted
-    solve to rounding, and one inverse serves every stage of a step.
+    [−b2, −b1, b1 + b2]] (m11, m12, m22 the 2×2 car's, the gear's included), symmetric
+    positive definite; one inverse serves every stage of a step. An explicit inverse
+    loses accuracy as the matrix's condition number grows (b1 + b2 far below the car's
+    masses): tests/test_vehicle_exact.py holds it to LAPACK's inverse at b1 + b2 = 0.01 kg.
 
     Parameters
     ----------
