@@ -183,8 +183,9 @@ def _one_blas_thread() -> Any:
     returns (~0.1 s), and the compiled engines start their kernels' threads right after
     sampling the road: on the 2-core machine the spinning threads took a core from them,
     doubling the CPU time of a quarter-car batch run just after its road was sampled
-    (0.75 → 1.43 ms per simulation, measured in one process). These products are small
-    enough that one thread loses nothing (as dihw.fem.problem limits its solves).
+    (0.75 → 1.43 ms per simulation, measured in one process). On one thread the products
+    were faster even alone: the DP5 stage heights of a 5 s ISO road at 20 m/s took 64 ms
+    against 73 ms (best of 5). dihw.fem.problem limits its solves for the same reason.
     """
     from threadpoolctl import threadpool_limits
 
