@@ -802,6 +802,8 @@ VEHICLE: dict[str, Entry] = {
     "0.4": Input("the CPU time per simulation at which two cores give 5 000/s, ms"),
     "0.70": Bench(_VEHICLE_ENGINE, "0.70–0.75"),  # A/B ratios against the kernel before
     "0.97": Bench(_VEHICLE_ENGINE, "0.96–0.97"),
+    "1.02": Bench(_VEHICLE_ENGINE, "1.02–1.03×"),  # the two noisy rows
+    "1.03": Bench(_VEHICLE_ENGINE, "1.02–1.03×"),
     "2.1": Bench(_VEHICLE_ENGINE, "2.1–9.6×"),  # variant kernels against the general one
     "9.6": Bench(_VEHICLE_ENGINE, "2.1–9.6×"),
     "133": Bench(_VEHICLE_ENGINE, "133 of 136"),
