@@ -13,6 +13,7 @@ G_A = 4 × 10⁻⁶ m³ with the same factor 4 per class (``convention="study"``
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -176,6 +177,10 @@ class PotholeRoad(Road):
         return np.where((x >= self.position) & (x <= self.position + self.length), -self.depth, 0.0)
 
 
+#: Products of at least this many cosines run under :func:`_one_blas_thread`.
+_LIMIT_BLAS_FROM = 1 << 20
+
+
 def _one_blas_thread() -> Any:
     """BLAS limited to one thread for a road's products.
 
@@ -206,7 +211,11 @@ class SinusoidSumRoad(Road):
         out = np.empty_like(flat)
         omega = 2 * np.pi * self.wavenumbers
         step = max(1, 2_000_000 // max(1, omega.size))  # bound the temporary matrix
-        with _one_blas_thread():
+        # the limit costs ~1 ms a call (threadpoolctl inspects the loaded libraries), too
+        # much for the solvers' calls at a few points per stage; OpenBLAS threads only the
+        # large products anyway
+        big = flat.size * omega.size >= _LIMIT_BLAS_FROM
+        with _one_blas_thread() if big else contextlib.nullcontext():
             for i in range(0, flat.size, step):
                 arg = np.multiply.outer(flat[i : i + step], omega) + self.phases
                 out[i : i + step] = np.cos(arg) @ self.amplitudes
