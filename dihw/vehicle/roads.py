@@ -185,12 +185,13 @@ def _one_blas_thread() -> Any:
     """BLAS limited to one thread for a road's products.
 
     A threaded OpenBLAS product leaves its worker threads spinning for a while after it
-    returns (~0.1 s), and the compiled engines start their kernels' threads right after
-    sampling the road: on the 2-core machine the spinning threads took a core from them,
-    doubling the CPU time of a quarter-car batch run just after its road was sampled
-    (0.75 → 1.43 ms per simulation, measured in one process). On one thread the products
-    were faster even alone: the DP5 stage heights of a 5 s ISO road at 20 m/s took 64 ms
-    against 73 ms (best of 5). dihw.fem.problem limits its solves for the same reason.
+    returns (here more than 0.13 s, less than 0.5 s), and the compiled engines start their
+    kernels' threads right after sampling the road: on the 2-core machine the spinning
+    threads took a core from them, doubling the CPU time of a quarter-car batch run just
+    after its road was sampled (0.75 → 1.43 ms per simulation, measured in one process).
+    On one thread the products were faster even alone: the DP5 stage heights of a 5 s ISO
+    road at 20 m/s took 64 ms against 73 ms (best of 5). dihw.fem.problem limits its
+    solves for the same reason.
     """
     from threadpoolctl import threadpool_limits
 
