@@ -436,7 +436,8 @@ def sample_positions(n_samples: int, dt: float, n_last: int) -> tuple[np.ndarray
 
 
 def _row_and_weight(s: np.ndarray, n_last: int) -> tuple[np.ndarray, np.ndarray]:
-    # sample positions s = t / dt to row and weight, as _interpolate_rows does
+    # sample positions s = t / dt to row and weight: one rule for the road function
+    # (_interpolate_rows) and for the compiled kernel's positions
     row = np.minimum(np.floor(s + 1e-9), n_last - 1)
     return row.astype(np.int64), s - row
 
@@ -450,9 +451,8 @@ def _interpolate_rows(z_time: np.ndarray, s: np.ndarray, n_last: int) -> np.ndar
     view of it (no transposing copy). The compiled full car interpolates a sampled road
     itself, at the positions of :func:`sample_positions` and :func:`stage_positions`.
     """
-    j = np.minimum(np.floor(s + 1e-9), n_last - 1)
-    w = (s - j)[None, :, None]
-    j = j.astype(np.int64)
+    j, w = _row_and_weight(s, n_last)
+    w = w[None, :, None]
     z = np.moveaxis(z_time, 0, 1)  # (n_batch, n, 4)
     lo, hi = np.take(z, j, axis=1), np.take(z, j + 1, axis=1)  # member-major, as z
     return np.moveaxis((1.0 - w) * lo + w * hi, 1, 0)
