@@ -95,19 +95,20 @@ def test_each_variant_is_its_own_kernel_and_a_passive_car_without_tables_runs_on
 
 
 def test_unsigned_table_lookup_is_the_signed_one():
-    """The full car's table lookup on unsigned indices (no wrap-around guards) gives the
-    quarter car's signed lookup's forces and segments, bit for bit: at the knots, between
-    them, beyond the extended table's ends and from a hunted segment far off."""
+    """The table lookup on unsigned indices (the full car's: no wrap-around guards) gives
+    its forces and segments on signed ones (the quarter car's), bit for bit, and both give
+    np.interp's force inside the extended table: at the knots, between them, beyond the
+    extended table's ends and from a hunted segment far off."""
     import numba
 
-    from dihw.vehicle.compiled_table import table_arrays, table_force, table_force_unsigned
+    from dihw.vehicle.compiled_table import table_arrays, table_force
 
     v, f, s, off, ends = table_arrays([EDDY, ForceVelocityTable(EDDY.velocity, 2 * EDDY.force)])
 
     @numba.njit
     def both(x, lo, hi, e, j):
         a, ja = table_force(x, v, f, s, lo, hi, e, j)
-        b, jb = table_force_unsigned(x, v, f, s, np.uint64(lo), np.uint64(hi), e, np.uint64(j))
+        b, jb = table_force(x, v, f, s, np.uint64(lo), np.uint64(hi), e, np.uint64(j))
         return a, ja, b, np.int64(jb)
 
     speeds = np.concatenate([np.linspace(-12.0, 12.0, 481), v, [-1e3, 1e3]])
@@ -117,6 +118,8 @@ def test_unsigned_table_lookup_is_the_signed_one():
             for j in (lo, hi - 1, (lo + hi) // 2):
                 a, ja, b, jb = both(x, lo, hi, ends[t], j)
                 assert a == b and ja == jb, (x, j)
+                if ends[t][0] <= x <= ends[t][1]:
+                    assert a == np.interp(x, v[lo:hi], f[lo:hi]), (x, j)
 
 
 def test_a_kernel_serving_for_another_variant_is_caught_and_replaced(monkeypatch):

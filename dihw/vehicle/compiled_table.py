@@ -5,8 +5,8 @@ Both compiled engines (:mod:`dihw.vehicle.quarter_car.compiled` and
 (:class:`~dihw.vehicle.damper_curve.ForceVelocityTable`, e.g. the eddy curve) at
 every DP5 stage, as that class does: ``np.interp`` on its extended table, then
 its end slopes beyond it. :func:`table_arrays` stacks a list of tables once per
-batch; :func:`table_force` looks one up inside a kernel (:func:`table_force_unsigned`,
-the same lookup on unsigned indices, in the full car's).
+batch; :func:`table_force` looks one up inside a kernel (on signed indices in the quarter
+car's, unsigned ones in the full car's).
 """
 
 from __future__ import annotations
@@ -16,8 +16,10 @@ from typing import Any
 
 import numba
 import numpy as np
+from numba import types
+from numba.extending import overload
 
-__all__ = ["table_arrays", "table_force", "table_force_unsigned"]
+__all__ = ["table_arrays", "table_force"]
 
 
 def table_arrays(
@@ -53,32 +55,23 @@ def table_arrays(
     return v, f, s, offsets, ends
 
 
-@numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def table_force_unsigned(x, v, f, s, lo, hi, e, j):
-    """:func:`table_force` on unsigned (uint64) ``lo``, ``hi`` and segment ``j``, returned
-    as uint64: the same comparisons and products, so the same numbers (a test holds the two
-    equal). numba guards every signed index against a negative value (Python's
-    wrap-around), a few instructions per access; with unsigned ones it emits none, which in
-    the full car's kernel (24 lookups a step) measured ~1.2× on the whole loop
-    (benchmarks/README.md, ``vehicle_fullcar.py``). The quarter car keeps the signed one:
-    calling this one from it added a function to each of its variants' cold compiles.
-    """
-    one = np.uint64(1)
-    xc = min(max(x, v[lo]), v[hi - one])
-    while j < hi - one and v[j + one] <= xc:
-        j += one
-    while j > lo and v[j] > xc:
-        j -= one
-    out = s[j] * (x - v[j]) + f[j]
-    out = e[6] + e[2] * (x - e[4]) if x < e[0] else out
-    out = e[7] + e[3] * (x - e[5]) if x > e[1] else out
-    return out, j
+def _unit(i):
+    """1 in the integer type of ``i`` (compiled by its overload), so that an index stays
+    signed or unsigned through the lookup's ``j + 1`` and ``hi - 1``."""
+    raise NotImplementedError("compiled only")
+
+
+@overload(_unit)
+def _unit_overload(i):
+    if isinstance(i, types.Integer) and not i.signed:
+        return lambda i: np.uint64(1)
+    return lambda i: 1
 
 
 # not on disk: the engines have called it with different types, and a helper numba caches
 # under several keys can have them crossed between processes saving at once
-# (compiled_cache), unchecked; its code reaches the disk inside the quarter car's kernels,
-# which check what they were compiled as (the full car's call table_force_unsigned)
+# (compiled_cache), unchecked; its code reaches the disk inside both engines' kernels,
+# which check what they were compiled as
 @numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def table_force(x, v, f, s, lo, hi, e, j):
     """(force N, segment) of the table ``v[lo:hi]``, ``f[lo:hi]`` of :func:`table_arrays` at
@@ -94,11 +87,19 @@ def table_force(x, v, f, s, lo, hi, e, j):
     1.09–1.16× faster per quarter-car simulation than computing both ends and selecting
     (same process, bit-identical sums, load 1.4; in an older, differently inlined
     derivative selects had measured faster).
+
+    The indices ``lo``, ``hi`` and ``j`` may be signed (the quarter car's) or unsigned
+    (uint64, the full car's; ``j`` is returned in the same type). numba guards every signed
+    index against a negative value (Python's wrap-around), a few instructions per access;
+    with unsigned ones it emits none, which in the full car's kernel (24 lookups a step)
+    measured ~1.2× on the whole loop (benchmarks/README.md, ``vehicle_fullcar.py``). The
+    quarter car keeps signed ones: its variants compile no second specialisation then.
     """
-    while j < hi - 1 and v[j + 1] <= x:
-        j += 1
+    one = _unit(j)
+    while j < hi - one and v[j + one] <= x:
+        j += one
     while j > lo and v[j] > x:
-        j -= 1
+        j -= one
     if x < e[0]:
         return e[6] + e[2] * (x - e[4]), j
     if x > e[1]:

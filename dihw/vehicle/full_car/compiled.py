@@ -55,7 +55,7 @@ from dihw.vehicle.compiled_cache import (
     verified_kernel,
 )
 from dihw.vehicle.compiled_laws import decide_law
-from dihw.vehicle.compiled_table import table_arrays, table_force_unsigned
+from dihw.vehicle.compiled_table import table_arrays, table_force
 from dihw.vehicle.dp5 import scaled_tableau
 from dihw.vehicle.kernel_threads import run_in_threads
 
@@ -384,9 +384,7 @@ def _rhs(x, out, z, op_t, s_t, c, tabs, seg, tab_v, tab_f, tab_s, tlo, thi, tend
         for w in range(4):
             if tabs[w] >= 0:
                 vw = v0 if w == 0 else (v1 if w == 1 else (v2 if w == 2 else v3))
-                ft, seg[w] = table_force_unsigned(
-                    vw, tab_v, tab_f, tab_s, tlo[w], thi[w], tend[w], seg[w]
-                )
+                ft, seg[w] = table_force(vw, tab_v, tab_f, tab_s, tlo[w], thi[w], tend[w], seg[w])
                 if w == 0:
                     f0 = f0 + ft
                 elif w == 1:
@@ -539,7 +537,7 @@ def _full_car_kernel_of(tabled: bool, controlled: bool, record: bool, cache: boo
         wheel_acc = np.zeros(4)
         bm = np.zeros(4)
         # each strut's table (its bounds in the stacked arrays and its ends), read once per
-        # member, and its segment; unsigned, as table_force_unsigned takes them
+        # member, and its segment; unsigned: table_force's lookup then emits no wrap-around guards
         seg = np.zeros(4, dtype=np.uint64)
         tlo = np.zeros(4, dtype=np.uint64)
         thi = np.zeros(4, dtype=np.uint64)
