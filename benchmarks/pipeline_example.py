@@ -18,11 +18,12 @@ import argparse
 import os
 import resource
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from cold_process import fresh_cache_runs
 
 from dihw.pipeline.run import run_project
 
@@ -68,20 +69,16 @@ def _busy_cpu_s() -> float:
 def _cold(project: Path, ahead: bool) -> tuple[float, float, float, str]:
     """(wall s, the run's CPU s, the rest of the machine's CPU s, stage times) of the main
     job in a new process on an empty numba cache."""
-    with tempfile.TemporaryDirectory() as numba_cache, tempfile.TemporaryDirectory() as out:
+    with tempfile.TemporaryDirectory() as out:
         r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         b0, t0 = _busy_cpu_s(), time.perf_counter()
-        run = subprocess.run(
-            [sys.executable, "-c", COLD, str(project), out, "1" if ahead else "0"],
-            env=os.environ | {"NUMBA_CACHE_DIR": numba_cache},
-            capture_output=True,
-            text=True,
-            check=True,
+        (stdout,) = fresh_cache_runs(
+            [sys.executable, "-c", COLD, str(project), out, "1" if ahead else "0"], runs=1
         )
         wall, b1 = time.perf_counter() - t0, _busy_cpu_s()
         r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     own = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
-    return wall, own, b1 - b0 - own, run.stdout.split(" ", 1)[1].strip()
+    return wall, own, b1 - b0 - own, stdout.split(" ", 1)[1].strip()
 
 
 def cold_pairs(pairs: int) -> None:

@@ -45,14 +45,13 @@ from __future__ import annotations
 
 import math
 import os
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numba
 import numpy as np
+from cold_process import fresh_cache_runs
 
 from dihw.vehicle.coil_driver import (
     CoilControlled,
@@ -277,19 +276,8 @@ print(time.perf_counter() - t0, time.process_time() - c0)
 def _first_call_times(script: str) -> list[tuple[float, float]]:
     """(wall s, CPU s) of ``script`` in a new process: with an empty numba cache, then again
     with the cache it filled."""
-    with tempfile.TemporaryDirectory() as cache:
-        env = os.environ | {"NUMBA_CACHE_DIR": cache}
-        runs = [
-            subprocess.run(
-                [sys.executable, "-c", script],
-                env=env,
-                capture_output=True,
-                text=True,
-                check=True,
-            ).stdout.split()
-            for _ in range(2)
-        ]
-    return [(float(w), float(c)) for w, c in runs]
+    runs = fresh_cache_runs([sys.executable, "-c", script])
+    return [tuple(float(v) for v in out.split()) for out in runs]
 
 
 def quarter_car_batch(n: int = 1000, n_ref: int = 8) -> None:

@@ -41,6 +41,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from cold_process import fresh_cache_runs
 from scipy.integrate import solve_ivp
 
 from dihw.vehicle.damper_curve import ForceVelocityTable
@@ -97,8 +98,6 @@ print(time.process_time() - c1, c1 - c0)
 def first_calls() -> None:
     """Each variant's first call in a fresh process: empty numba cache, then filled."""
     import os
-    import subprocess
-    import tempfile
 
     import dihw
 
@@ -108,21 +107,9 @@ def first_calls() -> None:
     tree = str(Path(dihw.__file__).resolve().parents[1])
     path = os.pathsep.join([tree, *filter(None, [os.environ.get("PYTHONPATH")])])
     for name, metrics in [(v, False) for v in VARIANTS] + [(VARIANTS[0], True)]:
-        with tempfile.TemporaryDirectory() as cache:
-            env = {**os.environ, "NUMBA_CACHE_DIR": cache, "PYTHONPATH": path}
-            code = _FIRST_CALL.format(here=here, name=name, metrics=metrics)
-            runs = [
-                subprocess.run(
-                    [sys.executable, "-c", code],
-                    env=env,
-                    cwd=here,
-                    capture_output=True,
-                    text=True,
-                    check=True,
-                ).stdout.split()
-                for _ in range(2)
-            ]
-        (cold, imports), (warm, _) = ([float(v) for v in r] for r in runs)
+        code = _FIRST_CALL.format(here=here, name=name, metrics=metrics)
+        runs = fresh_cache_runs([sys.executable, "-c", code], env={"PYTHONPATH": path}, cwd=here)
+        (cold, imports), (warm, _) = ([float(v) for v in r.split()] for r in runs)
         what = f"{name}, metrics only" if metrics else name
         print(
             f"full car, {what} ({tree}): first call in a fresh process {cold:.1f} s CPU, empty "
