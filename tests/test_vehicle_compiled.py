@@ -169,8 +169,9 @@ def test_batch_splits_by_variant_and_each_variant_has_its_own_cached_kernel():
     from dihw.vehicle.quarter_car.compiled import encode_case, stack_batches, variants
 
     # designs of four variants, interleaved: each variant's indices, in batch order; a group
-    # of passive designs only takes the law-free kernel, a group with any other law (here
-    # the table group, passive and free play) the kernel that decides each design's law
+    # of passive designs only takes the law-free kernel (law code 0), a group with any
+    # other law (here the table group, passive and free play, and the small skyhook group)
+    # the kernel that decides each design's law (MIXED_LAWS)
     parts = [
         encode_case(LAYOUTS["table"], None, 0, 0),  # 2 designs: parallel, table, passive
         encode_case(LAYOUTS["series_inertial"], None, -1, 0),  # 2: inertial node
@@ -178,28 +179,30 @@ def test_batch_splits_by_variant_and_each_variant_has_its_own_cached_kernel():
         encode_case(LAYOUTS["series_first_order"], None, -1, 0),  # 2: first-order node
         encode_case(LAYOUTS["gear_table"], make_controller("free_play_inerter"), 0, 0),  # 1
     ]
+    mixed = compiled.MIXED_LAWS
     groups = variants(stack_batches(parts))
     assert list(groups) == [
-        (0, True, False, True),
-        (2, False, False, False),
-        (0, False, False, True),
-        (1, False, False, False),
+        (0, True, False, mixed),
+        (2, False, False, 0),
+        (0, False, False, mixed),
+        (1, False, False, 0),
     ]
-    np.testing.assert_array_equal(groups[(0, True, False, True)], [0, 1, 8])
-    np.testing.assert_array_equal(groups[(2, False, False, False)], [2, 3])
-    np.testing.assert_array_equal(groups[(0, False, False, True)], [4, 5])
-    np.testing.assert_array_equal(groups[(1, False, False, False)], [6, 7])
+    np.testing.assert_array_equal(groups[(0, True, False, mixed)], [0, 1, 8])
+    np.testing.assert_array_equal(groups[(2, False, False, 0)], [2, 3])
+    np.testing.assert_array_equal(groups[(0, False, False, mixed)], [4, 5])
+    np.testing.assert_array_equal(groups[(1, False, False, 0)], [6, 7])
     # numba keys a closure's disk-cache entries by its cell contents (with its bytecode and
     # signature): distinct contents per variant keep one variant's code from serving another
     flags = (False, True)
-    keys = [(k, t, c, w) for k in (0, 1, 2) for t in flags for c in flags for w in flags]
+    laws = (mixed, *sorted(set(compiled._LAWS.values())))
+    keys = [(k, t, c, w) for k in (0, 1, 2) for t in flags for c in flags for w in laws]
     cells = []
     for key in keys:
         kernel = compiled.variant_kernel(*key)
         assert kernel is compiled.variant_kernel(*key)  # built once
         code = kernel.py_func.__code__
         closure = dict(zip(code.co_freevars, kernel.py_func.__closure__, strict=True))
-        names = ("kind", "use_table", "use_coil", "use_law")
+        names = ("kind", "use_table", "use_coil", "law_code")
         cell = tuple(closure[name].cell_contents for name in names)
         assert cell == key
         # nothing else hashed in but the engines' source fingerprint (compiled_cache)
@@ -209,6 +212,55 @@ def test_batch_splits_by_variant_and_each_variant_has_its_own_cached_kernel():
     assert len(set(cells)) == len(keys)
 
 
+def test_a_large_group_under_one_law_runs_that_law_s_kernel_with_the_same_numbers(
+    monkeypatch,
+):
+    """A group of SINGLE_LAW_FROM or more designs under one law runs on a kernel compiled
+    for that law alone (its decide inlined on a constant code), and gives the numbers of
+    the kernel that decides every law, bit for bit: every law code on the linear car, and
+    the switchable inerter with a table damper, LQR active on an inertial series node and
+    gear switching on a gear with a table damper."""
+    from dihw.vehicle.quarter_car import compiled
+
+    monkeypatch.setattr(compiled, "SINGLE_LAW_FROM", 1)
+    codes = {}  # one law name per code, on the linear car (c, b and the force all act)
+    for name in sorted(CONTROLLERS):
+        code = int(compiled.encode_case(LAYOUTS["parallel"], make_controller(name), -1, 0).law[0])
+        if name != "gear_switching" and code != 0:
+            codes.setdefault(code, name)
+    runs = [(name, LAYOUTS["parallel"]) for name in codes.values()]
+    runs += [
+        ("switchable_inerter", LAYOUTS["table"]),
+        ("lqr_active", LAYOUTS["series_inertial"]),
+        ("gear_switching", LAYOUTS["gear_table"]),
+    ]
+    assert len(codes) == 10  # every law code but passive's and gear switching's
+    road = iso8608_road("C", count=200, seed=3)
+    grouped = compiled.variants
+    for name, car in runs:
+        ctl = make_controller(name)
+        batch = compiled.encode_case(car, ctl, 0 if car.damper_curve is not None else -1, 0)
+        assert [k[3] for k in compiled.variants(batch)] == [int(batch.law[0])], name
+        cases = [QuarterCarCase(car, road, ctl)]
+        own = simulate_cases(cases, duration=0.3)
+        with monkeypatch.context() as m:
+            m.setattr(
+                compiled,
+                "variants",
+                lambda b: {(*k[:3], compiled.MIXED_LAWS): v for k, v in grouped(b).items()},
+            )
+            shared = simulate_cases(cases, duration=0.3)
+        for a, b in zip(own, shared, strict=True):
+            for field in RECORDED:
+                np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=name)
+    # the small group keeps the shared kernel, and a flag is not a law's code
+    monkeypatch.setattr(compiled, "SINGLE_LAW_FROM", 3)
+    small = compiled.encode_case(LAYOUTS["table"], make_controller("skyhook"), 0, 0)
+    assert [k[3] for k in compiled.variants(small)] == [compiled.MIXED_LAWS]
+    with pytest.raises(TypeError, match="law code"):
+        compiled.variant_kernel(0, True, False, True)
+
+
 def test_law_free_kernel_equals_the_law_kernel_on_passive_designs(monkeypatch):
     # the law-free kernel holds the car's c, b and k_gr as the passive law's decide does:
     # the same passive designs through both kernels give the same numbers, bit for bit
@@ -216,11 +268,13 @@ def test_law_free_kernel_equals_the_law_kernel_on_passive_designs(monkeypatch):
 
     car = QuarterCar(b=[0.0, 6.0], c=[1500.0, 1200.0], gear=GearMechanism(k_gr=-2.0, m_gr=2.0))
     cases = [QuarterCarCase(car, StepRoad()), QuarterCarCase(LAYOUTS["table"], BumpRoad())]
-    assert all(not key[3] for key in compiled.variants(compiled.encode_case(car, None, -1, 0)))
+    assert all(key[3] == 0 for key in compiled.variants(compiled.encode_case(car, None, -1, 0)))
     law_free = simulate_cases(cases, duration=0.2)
     grouped = compiled.variants
     monkeypatch.setattr(
-        compiled, "variants", lambda b: {(*k[:3], True): v for k, v in grouped(b).items()}
+        compiled,
+        "variants",
+        lambda b: {(*k[:3], compiled.MIXED_LAWS): v for k, v in grouped(b).items()},
     )
     decided = simulate_cases(cases, duration=0.2)
     for a, b in zip(law_free, decided, strict=True):

@@ -118,8 +118,8 @@ def test_a_kernel_serving_for_another_variant_is_caught_and_replaced(monkeypatch
 
     v = np.linspace(0.0, 2.0, 9)
     car = QuarterCar(b=10.0, damper_curve=ForceVelocityTable(v, 900.0 * v - 100.0 * v**2))
-    key = (0, True, False, False)  # no series branch, table damper, no coil, passive
-    wrong = compiled.variant_kernel(0, False, False, False)  # the linear damper's
+    key = (0, True, False, 0)  # no series branch, table damper, no coil, passive (code 0)
+    wrong = compiled.variant_kernel(0, False, False, 0)  # the linear damper's
     monkeypatch.setitem(compiled._VARIANT_KERNELS, key, wrong)
     monkeypatch.setattr(compiled, "_VERIFIED", set())
     with pytest.warns(RuntimeWarning, match="served other code for the quarter-car kernel"):

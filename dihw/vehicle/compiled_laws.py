@@ -12,7 +12,8 @@ with :func:`decide_law` inlined per corner; the quarter-car kernels of groups wi
 call :func:`decide_state`, the same branches compiled once as a function of their own
 (inlining them into both quarter-car kernels tripled their compile time, measured), with
 the parameter and car rows as tuples; a group of passive designs runs on a law-free kernel
-that neither calls nor compiles it.
+that neither calls nor compiles it, and a large group under one law on a kernel that inlines
+:func:`decide_law` with that law's code a constant.
 """
 
 from __future__ import annotations
@@ -110,7 +111,9 @@ def _decide(law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
     return c, b, force, k_gr
 
 
-#: :func:`_decide` inlined into its caller (the full car inlines it per corner).
+#: :func:`_decide` inlined into its caller: the full car inlines it per corner, and a
+#: quarter-car kernel compiled for one law with that law's code a constant (its other
+#: branches then fold away).
 decide_law = numba.njit(cache=True, inline="always")(_decide)
 
 #: :func:`_decide` compiled once as a function of its own, not inlined, which the quarter-car

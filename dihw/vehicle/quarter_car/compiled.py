@@ -31,8 +31,8 @@ reference engine :func:`dihw.vehicle.quarter_car.simulate.simulate_quarter_car`
 The batch is flat: design ``d`` has its own car row, layout, table, law,
 law parameters and road (an index into the stacked road heights), so
 designs of different layouts, laws and roads run in one call. The call splits the
-batch by variant (series-branch kind, table damper or not, coil or not, and whether any
-design of the group has a law other than passive: :func:`variants`) and runs each on a
+batch by variant (series-branch kind, table damper or not, coil or not, and the group's
+law: none, one for a large group, or several: :func:`variants`) and runs each on a
 kernel specialised to it (the table lookup, the coil and the law's decide are compiled only
 into the variants that have them, and only the variant's layout derivative is typed);
 a variant's kernel is compiled the first time a batch holds it, and cached on disk
@@ -72,6 +72,7 @@ from dihw.vehicle.compiled_laws import (
     LAW_LQR_SEMI,
     LAW_PASSIVE,
     LAW_SI,
+    decide_law,
     decide_state,
 )
 from dihw.vehicle.compiled_table import table_arrays, table_force
@@ -81,7 +82,9 @@ from dihw.vehicle.quarter_car.model import QuarterCar, inertial_node_inverse, no
 
 __all__ = [
     "COIL_RECORDED",
+    "MIXED_LAWS",
     "RECORDED",
+    "SINGLE_LAW_FROM",
     "CompiledBatch",
     "coil_map_arrays",
     "compiles",
@@ -95,6 +98,19 @@ __all__ = [
 #: A variant's designs run on threads (``numba.config.NUMBA_NUM_THREADS``) when there are at
 #: least this many of them; fewer run on the calling thread.
 PARALLEL_FROM = 64
+
+#: The law field of a variant (see :func:`variants`) whose designs have different laws: its
+#: kernel decides each design's law by its code at run time, one compiled function for all.
+MIXED_LAWS = -1
+
+#: A variant group of at least this many designs under one law (not passive) runs on a kernel
+#: compiled for that law alone, its decide inlined with the code a constant: the same numbers,
+#: 1.10–1.23× faster per simulation, measured on seven laws and four layouts, at no longer a
+#: cold compile (about 6 s of CPU either way); smaller groups share the kernel that decides
+#: every law (:data:`MIXED_LAWS`), so that trying several laws compiles one kernel, not one each.
+#: A law's own kernel saves ~0.05 ms a simulation and costs ~3–4 s once per machine (numba's
+#: disk cache keeps it), so it is worth compiling for large batches only.
+SINGLE_LAW_FROM = 512
 
 #: Histories the kernel records per design, in this order (SI units).
 RECORDED = ("z_s", "z_u", "v_s", "v_u", "a_s", "a_u", "c", "b", "force")
@@ -400,16 +416,21 @@ def run_compiled(
     return hist, sums, finite, coil_hist
 
 
-def variants(batch: CompiledBatch) -> dict[tuple[int, bool, bool, bool], np.ndarray]:
+def variants(batch: CompiledBatch) -> dict[tuple[int, bool, bool, int], np.ndarray]:
     """The batch's designs grouped by variant, in order of first appearance.
 
     A variant is (series-branch kind: 0 none, 1 first order, 2 inertial; table damper;
-    coil-commanded law; a law other than passive in the group). Designs are grouped by the
-    first three; a group whose designs are all passive takes the law-free kernel (no
-    decide is called or compiled: the car's own c, b and k_gr hold), a group with any
-    other law the kernel that decides each design's law, so a group is never split by
-    law. Each variant has a kernel of its own, compiled (or loaded from numba's disk
-    cache) the first time a batch holds one of its designs.
+    coil-commanded law; the group's law). Designs are grouped by the first three, so a group
+    is never split by law; its law field is then:
+
+    * ``LAW_PASSIVE`` (0) when its designs are all passive: the law-free kernel (no decide is
+      called or compiled: the car's own c, b and k_gr hold);
+    * a law's code when its designs all have that one law and there are at least
+      :data:`SINGLE_LAW_FROM` of them: a kernel compiled for that law alone;
+    * :data:`MIXED_LAWS` otherwise: the kernel that decides each design's law by its code.
+
+    Each variant has a kernel of its own, compiled (or loaded from numba's disk cache) the
+    first time a batch holds one of its designs; all give the same numbers for a design.
 
     Returns
     -------
@@ -421,15 +442,19 @@ def variants(batch: CompiledBatch) -> dict[tuple[int, bool, bool, bool], np.ndar
     out = {}
     for u in np.argsort(first):
         designs = np.flatnonzero(inverse.ravel() == u)
-        law = bool(np.any(batch.law[designs] != LAW_PASSIVE))
+        codes = np.unique(batch.law[designs])
+        if codes.size == 1 and (codes[0] == LAW_PASSIVE or designs.size >= SINGLE_LAW_FROM):
+            law = int(codes[0])
+        else:
+            law = MIXED_LAWS
         out[(int(uniq[u, 0]), bool(uniq[u, 1]), bool(uniq[u, 2]), law)] = designs
     return out
 
 
-_VARIANT_KERNELS: dict[tuple[int, bool, bool, bool], Any] = {}
+_VARIANT_KERNELS: dict[tuple[int, bool, bool, int], Any] = {}
 
 
-def variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool = True) -> Any:
+def variant_kernel(kind: int, use_table: bool, use_coil: bool, law: int = MIXED_LAWS) -> Any:
     """The compiled kernel of one variant (see :func:`variants`), built on first use.
 
     numba compiles it, or loads it from its disk cache, on its first call. Each variant is
@@ -442,9 +467,11 @@ def variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool = T
         Series branch: 0 none, 1 first-order node, 2 inertial node.
     use_table, use_coil : bool
         Table damper; coil-commanded law.
-    use_law : bool
-        Decide each design's law every step; False for a variant whose designs are all
-        passive (their law code is ignored: the car's c, b and k_gr hold).
+    law : int
+        :data:`MIXED_LAWS`: decide each design's law by its code every step; a law's code
+        (:mod:`dihw.vehicle.compiled_laws`): every design has that law, decided by code
+        compiled for it alone; ``LAW_PASSIVE``: every design is passive (its law code is
+        ignored: the car's c, b and k_gr hold).
 
     Returns
     -------
@@ -452,16 +479,20 @@ def variant_kernel(kind: int, use_table: bool, use_coil: bool, use_law: bool = T
         ``kernel(designs, *arrays)``: simulates the batch's designs ``designs`` (indices),
         which must all be of this variant.
     """
-    key = (int(kind), bool(use_table), bool(use_coil), bool(use_law))
+    if isinstance(law, bool | np.bool_):  # True == 1 is a law's code, not "some law"
+        raise TypeError(f"law must be a law code or MIXED_LAWS, not {law!r}")
+    if not MIXED_LAWS <= law <= max(_LAWS.values()):
+        raise ValueError(f"law must be a law code or MIXED_LAWS ({MIXED_LAWS}), not {law}")
+    key = (int(kind), bool(use_table), bool(use_coil), int(law))
     if key not in _VARIANT_KERNELS:
         _VARIANT_KERNELS[key] = _make_variant_kernel(*key)
     return _VARIANT_KERNELS[key]
 
 
-_VERIFIED: set[tuple[int, bool, bool, bool]] = set()
+_VERIFIED: set[tuple[int, bool, bool, int]] = set()
 
 
-def _verified_kernel(key: tuple[int, bool, bool, bool], args: tuple) -> Any:
+def _verified_kernel(key: tuple[int, bool, bool, int], args: tuple) -> Any:
     """The kernel of variant ``key``, checked once per process to be that variant's code
     from these sources (:func:`dihw.vehicle.compiled_cache.verified_kernel`)."""
     if key not in _VERIFIED:
@@ -664,20 +695,22 @@ def _damper_overload(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
     return either
 
 
-def _law(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
-    """(c N·s/m, b kg, force N, k_gr) of the design's law for the step: the law's decide
-    (:func:`~dihw.vehicle.compiled_laws.decide_state`), or, in a variant whose designs are
-    all passive, the car's own c, b and k_gr, as the passive law decides them (compiled by
-    its overload)."""
+def _law(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+    """(c N·s/m, b kg, force N, k_gr) of the design's law for the step (compiled by its
+    overload): with ``law_code`` :data:`MIXED_LAWS`, the design's law ``law`` decided by
+    :func:`~dihw.vehicle.compiled_laws.decide_state`; with a law's code (a variant whose
+    designs all have that law), its decide inlined with the code a constant, so only its
+    own branch is left (the same numbers); with ``LAW_PASSIVE``, the car's own c, b and
+    k_gr, as the passive law decides them."""
     raise NotImplementedError("compiled only")
 
 
 @overload(_law, prefer_literal=True)
-def _law_overload(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
-    def passive(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+def _law_overload(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+    def passive(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
         return car[3], car[5], 0.0, car[7]
 
-    def decide(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+    def decide(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
         # the rows as tuples: the decide, a call of its own, then takes them in registers,
         # without the reference counting of array arguments (measured 1.2–2× faster)
         pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
@@ -685,8 +718,16 @@ def _law_overload(use_law, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev
         ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
         return decide_state(law, pt, ct, z_s, z_u, v_s, v_u, zg, as_prev, au_prev)
 
-    if isinstance(use_law, types.BooleanLiteral) and not use_law.literal_value:
-        return passive
+    def decide_one(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
+        # the same decide inlined, on the variant's constant code: the call, its argument
+        # passing and the other laws' branches are gone (1.10–1.23× on a whole simulation)
+        pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
+        pt = (*pt, p[12], p[13])
+        ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
+        return decide_law(law_code, pt, ct, z_s, z_u, v_s, v_u, zg, as_prev, au_prev)
+
+    if isinstance(law_code, types.IntegerLiteral) and law_code.literal_value != MIXED_LAWS:
+        return passive if law_code.literal_value == LAW_PASSIVE else decide_one
     return decide  # the general kernel decides every design's law
 
 
@@ -951,12 +992,13 @@ def _design_loop(
     kind,
     use_table,
     use_coil,
-    use_law,
+    law_code,
 ):
     """Simulate design ``d`` of the batch; write its histories and sums.
 
     ``kind`` (the series branch: 0 none, 1 first order, 2 inertial), ``use_table``,
-    ``use_coil`` and ``use_law`` are the design's variant. A variant kernel passes them as
+    ``use_coil`` and ``law_code`` (see :func:`variant_kernel`'s ``law``) are the design's
+    variant. A variant kernel passes them as
     compile-time constants (numba literals), so numba's literal overloads (:func:`_rhs`,
     :func:`_damper`, :func:`_coil`, :func:`_law`) hand it only the variant's own branches
     to type; the general kernel passes them as values read from the batch (and decides
@@ -1005,7 +1047,7 @@ def _design_loop(
     m = _step_terms(0.0, 0.0, mt)
     for i in range(n_t):
         zg = z_grid[r, i]
-        c, b, force, k_gr = _law(use_law, lw, lp, cr, x[0], x[1], x[2], x[3], zg, as_prev, au_prev)
+        c, b, force, k_gr = _law(law_code, lw, lp, cr, x[0], x[1], x[2], x[3], zg, as_prev, au_prev)
         c, i_coil, energy, i_mean, cmd = _coil(
             use_coil, c, x, i_coil, energy, cp, cm, map_head, map_off, map_data
         )
@@ -1141,16 +1183,16 @@ def _kernel_general(
             layout[d, 1],
             table[d] >= 0,
             coil[d] >= 0,
-            True,
+            MIXED_LAWS,
         )
 
 
 def _make_variant_kernel(
-    kind: int, use_table: bool, use_coil: bool, use_law: bool, cache: bool = True
+    kind: int, use_table: bool, use_coil: bool, law_code: int, cache: bool = True
 ):
     """The kernel of one variant: :func:`_design_loop` with the variant as constants.
 
-    The closure's cell contents (``kind``, ``use_table``, ``use_coil``, ``use_law``) are
+    The closure's cell contents (``kind``, ``use_table``, ``use_coil``, ``law_code``) are
     compile-time constants to numba, which passes them on as literals, and numba's disk
     cache keys a closure's entries by a hash of its cell contents as well as its bytecode
     and signature, so each variant is compiled once, cached apart and never served for
@@ -1221,10 +1263,10 @@ def _make_variant_kernel(
                 kind,
                 use_table,
                 use_coil,
-                use_law,
+                law_code,
             )
         # what this code was compiled as, for _verified_kernel to check
-        return sources, kind, use_table, use_coil, use_law
+        return sources, kind, use_table, use_coil, law_code
 
     return variant_kernel
 
