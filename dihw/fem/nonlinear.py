@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from dihw.blas_threads import one_blas_thread
 from dihw.errors import InputError, SolverError
 from dihw.fem.bh_curve import BHCurve
 from dihw.fem.boundary import Dirichlet, OpenCircle, Rotation, StressBand, Translation
@@ -206,10 +207,6 @@ def newton_iron_terms(basis, a: np.ndarray, curves, nu_base: float):
 def _lu_solve(J: sp.spmatrix, rhs: np.ndarray) -> np.ndarray:
     from scipy.sparse.linalg import splu
 
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover
-        threadpool_limits = None
     J = J.tocsc()
 
     def run():
@@ -232,9 +229,7 @@ def _lu_solve(J: sp.spmatrix, rhs: np.ndarray) -> np.ndarray:
         except RuntimeError as exc:
             raise SolverError(f"singular Newton Jacobian: {exc}") from None
 
-    if threadpool_limits is None:  # pragma: no cover
-        return run()
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         return run()
 
 

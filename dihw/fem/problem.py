@@ -15,6 +15,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from dihw.blas_threads import one_blas_thread
 from dihw.errors import InputError, SolverError
 from dihw.fem.assembly import Operators, assemble_operators
 from dihw.fem.boundary import Dirichlet, OpenCircle, Rotation, StressBand, Translation
@@ -57,17 +58,10 @@ def _residual(S, x, rhs) -> float:
 
 
 def _factor_solve(S, rhs, speed: float, omega: float):
-    """Sparse LU with BLAS limited to one thread.
-
-    SuperLU's supernodal kernels gain nothing from BLAS threads at these sizes,
-    and on a loaded machine spinning OpenBLAS threads slow a factorisation down
-    by up to 50x, hence the limit (threadpoolctl, if installed).
-    """
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover
-        return _factor_solve_unlimited(S, rhs, speed, omega)
-    with threadpool_limits(limits=1, user_api="blas"):
+    """Sparse LU with BLAS limited to one thread (:mod:`dihw.blas_threads`: SuperLU's
+    supernodal kernels gain nothing from BLAS threads at these sizes, and on a loaded
+    machine spinning OpenBLAS threads slowed a factorisation down by up to 50x)."""
+    with one_blas_thread():
         return _factor_solve_unlimited(S, rhs, speed, omega)
 
 

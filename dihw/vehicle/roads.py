@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from dihw.blas_threads import one_blas_thread
 from dihw.errors import InputError
 
 __all__ = [
@@ -177,25 +178,9 @@ class PotholeRoad(Road):
         return np.where((x >= self.position) & (x <= self.position + self.length), -self.depth, 0.0)
 
 
-#: Products of at least this many cosines run under :func:`_one_blas_thread`.
+#: Products of at least this many cosines run on one BLAS thread
+#: (:func:`dihw.blas_threads.one_blas_thread`).
 _LIMIT_BLAS_FROM = 1 << 20
-
-
-def _one_blas_thread() -> Any:
-    """BLAS limited to one thread for a road's products.
-
-    A threaded OpenBLAS product leaves its worker threads spinning for a while after it
-    returns (here more than 0.13 s, less than 0.5 s), and the compiled engines start their
-    kernels' threads right after sampling the road: on the 2-core machine the spinning
-    threads took a core from them, doubling the CPU time of a quarter-car batch run just
-    after its road was sampled (0.75 → 1.43 ms per simulation, measured in one process).
-    On one thread the products were faster even alone: the DP5 stage heights of a 5 s ISO
-    road at 20 m/s took 64 ms against 73 ms (best of 5). dihw.fem.problem limits its
-    solves for the same reason.
-    """
-    from threadpoolctl import threadpool_limits
-
-    return threadpool_limits(limits=1, user_api="blas")
 
 
 @dataclass(frozen=True)
@@ -216,7 +201,7 @@ class SinusoidSumRoad(Road):
         # much for the solvers' calls at a few points per stage; OpenBLAS threads only the
         # large products anyway
         big = flat.size * omega.size >= _LIMIT_BLAS_FROM
-        with _one_blas_thread() if big else contextlib.nullcontext():
+        with one_blas_thread() if big else contextlib.nullcontext():
             for i in range(0, flat.size, step):
                 arg = np.multiply.outer(flat[i : i + step], omega) + self.phases
                 out[i : i + step] = np.cos(arg) @ self.amplitudes
@@ -262,7 +247,7 @@ class SinusoidSumRoad(Road):
         theta = np.multiply.outer(omega, block_start) + self.phases[:, None]  # (K, g·blocks)
         amp = self.amplitudes[:, None]
         outer = np.concatenate([amp * np.cos(theta), amp * np.sin(theta)], axis=0)
-        with _one_blas_thread():
+        with one_blas_thread():
             z = (inner @ outer).reshape(m, starts.size, blocks)  # [i', grid, block]
         return z.transpose(1, 2, 0).reshape(starts.size, blocks * m)[:, :count]
 

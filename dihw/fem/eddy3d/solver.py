@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dihw.blas_threads import one_blas_thread
 from dihw.errors import InputError
 from dihw.fem.materials import MU0
 
@@ -197,19 +198,11 @@ def _solve_complex(a_mat, b_vec: np.ndarray, solver: str) -> np.ndarray:
             real = sp.bmat([[a_mat.real, -a_mat.imag], [a_mat.imag, a_mat.real]], format="csr")
             x = pypardiso.spsolve(real, np.concatenate([b_vec.real, b_vec.imag]))
             return x[:n] + 1j * x[n:]
-    from contextlib import nullcontext
-
     from scipy.sparse.linalg import splu
 
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover
-        limit = nullcontext()
-    else:
-        # spinning BLAS threads on a loaded 2-core machine slowed this factorisation from
-        # ~7 s to ~5 min on the coarse TEAM 7 system (as in dihw.fem.problem)
-        limit = threadpool_limits(limits=1, user_api="blas")
-    with limit:
+    # spinning BLAS threads on a loaded 2-core machine slowed this factorisation from
+    # ~7 s to ~5 min on the coarse TEAM 7 system (dihw.blas_threads)
+    with one_blas_thread():
         # symmetric-structure ordering without pivoting: COLAMD with partial pivoting
         # fills in 2.2x more on this curl-curl matrix (5.7e6 against 2.6e6, coarse TEAM 7)
         lu = splu(

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
+from dihw.blas_threads import one_blas_thread
 from dihw.errors import InputError
 from dihw.vehicle.quarter_car.linear import linear_model
 from dihw.vehicle.quarter_car.model import QuarterCar
@@ -51,6 +52,11 @@ def lqr_gains(
     if not (np.isfinite(r) and r > 0):
         raise InputError("controller.r", r, "must be a positive weight")
     lin = linear_model(car)
+    with one_blas_thread():  # a threaded solve's spinning workers slowed the next kernel 2x
+        return _gains(car, lin, q_acc, q_defl, q_tyre, r)
+
+
+def _gains(car: QuarterCar, lin, q_acc: float, q_defl: float, q_tyre: float, r: float):
     gains = np.empty((car.size, 4))
     m_s, m_u, b = car.broadcast("m_s"), car.broadcast("m_u"), car.broadcast("b")
     for i in range(car.size):
