@@ -171,6 +171,7 @@ def kernels(n_serial: int = 40, n_batch: int = 1000) -> None:
         g, v = (1e3 * cpu[k] / n_serial for k in (False, True))
         same = "bit-identical" if np.array_equal(sums[False], sums[True]) else "DIFFERENT"
         print(f"   {law:<20}{damper:<8}{layout:<24}{g:9.2f}{v:9.2f}{g / v:6.1f}x  {same}")
+    one_law_kernel(n_serial)
     print(
         f"   threaded batch of {n_batch} ({numba.config.NUMBA_NUM_THREADS} threads), kernel only:"
     )
@@ -202,6 +203,36 @@ def kernels(n_serial: int = 40, n_batch: int = 1000) -> None:
         print(f"   {label:<16} {w0:5.1f} s ({c0:.1f} s) / {w1:.1f} s ({c1:.1f} s)")
 
 
+def one_law_kernel(n: int = 40, calls: int = 8) -> None:
+    """A law's own kernel (a group of ``compiled.SINGLE_LAW_FROM`` or more designs under one
+    law) against the kernel that decides every law, on the same batch: min CPU of
+    ``calls`` alternating calls of each, and whether the sums are bit-identical."""
+    print(
+        f"   one law's own kernel against the one deciding every law (serial, batch of {n}, "
+        f"min of {calls} alternating calls, CPU ms per simulation):"
+    )
+    default = compiled.SINGLE_LAW_FROM
+    for law, damper, layout in KERNEL_ROWS:
+        if law == "passive":
+            continue
+        args = _kernel_inputs(_kernel_car(n, damper, layout), law)
+        best, sums = {}, {}
+        try:
+            for _ in range(calls):
+                for own in (False, True):
+                    compiled.SINGLE_LAW_FROM = 1 if own else default
+                    t = _cpu(lambda a=args: compiled.run_compiled(*a, record=False), repeat=1)
+                    best[own] = min(best.get(own, np.inf), 1e3 * t / n)
+                    sums[own] = compiled.run_compiled(*args, record=False)[1]
+        finally:
+            compiled.SINGLE_LAW_FROM = default
+        same = "bit-identical" if np.array_equal(sums[False], sums[True]) else "DIFFERENT"
+        print(
+            f"   {law:<20}{damper:<8}{layout:<24}{best[False]:9.3f}{best[True]:9.3f}"
+            f"{best[False] / best[True]:6.2f}x  {same}"
+        )
+
+
 #: The layouts of section 6: (name, series branch, gear).
 EVERY_LAYOUT = {
     "parallel": (None, None),
@@ -214,10 +245,13 @@ EVERY_LAYOUT = {
 def every_law_and_layout(n_serial: int = 40, n_batch: int = 1000) -> None:
     """Section 6: every built-in law on every layout, table and linear damper."""
     laws = [name for name in sorted(CONTROLLERS) if not name.startswith("case")]
+    big_kernel = "each law's own kernel" if n_batch >= compiled.SINGLE_LAW_FROM else "shared"
     print(
         f"6. every law and layout: variant kernel, CPU ms per 5 s simulation (serial, batch "
-        f"of {n_serial}, best of 3) and a threaded batch of {n_batch} "
-        f"({numba.config.NUMBA_NUM_THREADS} threads, sims/s, best of 3 calls)"
+        f"of {n_serial}, best of 3; {n_serial} < compiled.SINGLE_LAW_FROM = "
+        f"{compiled.SINGLE_LAW_FROM}: the kernel that decides every law) and a threaded "
+        f"batch of {n_batch} ({numba.config.NUMBA_NUM_THREADS} threads, sims/s, best of 3 "
+        f"calls, and its CPU ms per simulation; {big_kernel})"
     )
     short = []
     for layout, (branch, gear) in EVERY_LAYOUT.items():
@@ -239,13 +273,15 @@ def every_law_and_layout(n_serial: int = 40, n_batch: int = 1000) -> None:
                 cpu = 1e3 * _cpu(lambda a=args: compiled.run_compiled(*a, record=False)) / n_serial
                 big = _kernel_inputs(car(n_batch), law)
                 compiled.run_compiled(*big, record=False)
+                c0 = time.process_time()
                 wall = _timed(lambda a=big: compiled.run_compiled(*a, record=False), repeat=3)
+                cpu_big = 1e3 * (time.process_time() - c0) / (3 * n_batch)
                 rate = n_batch / wall
                 if rate < 5000:
                     short.append(f"{layout}/{damper}/{law}")
                 print(
                     f"     {law:<28}{cpu:6.3f} ms ({general / cpu:4.1f}x the general kernel)"
-                    f"{rate:8.0f} sims/s{'' if rate >= 5000 else '  < 5 000'}"
+                    f"{rate:8.0f} sims/s ({cpu_big:.3f} ms){'' if rate >= 5000 else '  < 5 000'}"
                 )
     groups = sorted({s.rsplit("/", 1)[0] for s in short})
     counts = ", ".join(f"{g} {sum(s.startswith(g + '/') for s in short)}" for g in groups)

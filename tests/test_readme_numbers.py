@@ -779,12 +779,20 @@ VEHICLE: dict[str, Entry] = {
     "15": Input("the issue's aim for the main job cold, s"),
     # re-measured with all of issue 14 merged, on the idle machine (the host's fast phase)
     "1 000": Input("designs in the threaded batch"),
-    "7 088": Bench(_VEHICLE_ENGINE, "passive linear 7 088–7 208"),  # five calls each
-    "7 208": Bench(_VEHICLE_ENGINE, "passive linear 7 088–7 208"),
-    "5 550": Bench(_VEHICLE_ENGINE, "passive table 5 550, 5 955, 5 986"),
-    "5 986": Bench(_VEHICLE_ENGINE, "passive table 5 550, 5 955, 5 986"),
-    "4 801": Bench(_VEHICLE_ENGINE, "with a table 4 801, 4 885"),
-    "4 911": Bench(_VEHICLE_ENGINE, "4 911 (0.40 ms)"),
+    # the sixth session: one law's own kernel (benchmarks/README, "One law's own kernel")
+    "512": Input("compiled.SINGLE_LAW_FROM, designs"),
+    "1.06": Bench(_VEHICLE_ENGINE, "0.473 → 0.445 (1.06×)"),
+    "1.23": Bench(_VEHICLE_ENGINE, "1.06–1.23×"),
+    "6 675": Bench(_VEHICLE_ENGINE, "passive linear 6 675–7 498"),  # five calls each
+    "7 498": Bench(_VEHICLE_ENGINE, "passive linear 6 675–7 498"),
+    "6 135": Bench(_VEHICLE_ENGINE, "passive with a table\n  6 135–6 269"),
+    "6 269": Bench(_VEHICLE_ENGINE, "6 135–6 269 sims/s"),
+    "5 433": Bench(_VEHICLE_ENGINE, "a table 5 433–5 920"),
+    "5 920": Bench(_VEHICLE_ENGINE, "a table 5 433–5 920"),
+    "74": Bench(_VEHICLE_ENGINE, "74 and 84 of the 136"),
+    "84": Bench(_VEHICLE_ENGINE, "74 and 84 of the 136"),
+    "2 304": Bench(_VEHICLE_ENGINE, "2 304–4 626 (all 68 below"),
+    "4 626": Bench(_VEHICLE_ENGINE, "2 304–4 626 (all 68 below"),
     "4.3": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
     "4.5": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
     # README's main job cold, the fast phase
@@ -795,10 +803,6 @@ VEHICLE: dict[str, Entry] = {
     "15.1": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
     "15.4": Bench("pipeline_example.py", "| 2 | 10.3 s, 15.8 s CPU | 15.4 s"),
     # the fifth session: shorter stages, every law on every layout, the host's two phases
-    "0.31": Bench(_VEHICLE_ENGINE, "0.31–0.41 ms on the parallel"),
-    "0.41": Bench(_VEHICLE_ENGINE, "0.31–0.41 ms on the parallel"),
-    "0.37": Bench(_VEHICLE_ENGINE, "0.37–0.44 ms on the gear"),
-    "0.60": Bench(_VEHICLE_ENGINE, "0.49–0.60 ms with"),
     "0.4": Input("the CPU time per simulation at which two cores give 5 000/s, ms"),
     "0.70": Bench(_VEHICLE_ENGINE, "0.70–0.75"),  # A/B ratios against the kernel before
     "0.97": Bench(_VEHICLE_ENGINE, "0.96–0.97"),

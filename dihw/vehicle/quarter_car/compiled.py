@@ -105,11 +105,12 @@ MIXED_LAWS = -1
 
 #: A variant group of at least this many designs under one law (not passive) runs on a kernel
 #: compiled for that law alone, its decide inlined with the code a constant: the same numbers,
-#: 1.10–1.23× faster per simulation, measured on seven laws and four layouts, at no longer a
-#: cold compile (about 6 s of CPU either way); smaller groups share the kernel that decides
-#: every law (:data:`MIXED_LAWS`), so that trying several laws compiles one kernel, not one each.
-#: A law's own kernel saves ~0.05 ms a simulation and costs ~3–4 s once per machine (numba's
-#: disk cache keeps it), so it is worth compiling for large batches only.
+#: 1.06–1.23× faster per simulation (scratch A/B on seven laws and four layouts, and
+#: ``benchmarks/vehicle_engine.py kernels``), at no longer a cold compile (about 6 s of CPU
+#: either way); smaller groups share the kernel that decides every law (:data:`MIXED_LAWS`),
+#: so that trying several laws compiles one kernel, not one each. A law's own kernel saves
+#: ~0.05 ms a simulation and costs ~3–4 s once per machine (numba's disk cache keeps it), so
+#: it is worth compiling for large batches only.
 SINGLE_LAW_FROM = 512
 
 #: Histories the kernel records per design, in this order (SI units).
@@ -720,7 +721,7 @@ def _law_overload(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_pre
 
     def decide_one(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
         # the same decide inlined, on the variant's constant code: the call, its argument
-        # passing and the other laws' branches are gone (1.10–1.23× on a whole simulation)
+        # passing and the other laws' branches are gone (1.06–1.23× on a whole simulation)
         pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
         pt = (*pt, p[12], p[13])
         ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
