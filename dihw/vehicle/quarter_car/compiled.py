@@ -999,11 +999,10 @@ def _design_loop(
 
     ``kind`` (the series branch: 0 none, 1 first order, 2 inertial), ``use_table``,
     ``use_coil`` and ``law_code`` (see :func:`variant_kernel`'s ``law``) are the design's
-    variant. A variant kernel passes them as
-    compile-time constants (numba literals), so numba's literal overloads (:func:`_rhs`,
-    :func:`_damper`, :func:`_coil`, :func:`_law`) hand it only the variant's own branches
-    to type; the general kernel passes them as values read from the batch (and decides
-    every design's law).
+    variant. A variant kernel passes them as compile-time constants (numba literals), so
+    numba's literal overloads (:func:`_rhs`, :func:`_damper`, :func:`_coil`, :func:`_law`)
+    hand it only the variant's own branches to type; the general kernel passes them as
+    values read from the batch (and decides every design's law).
 
     The state and the six stage derivatives are tuples (registers, no arrays), the
     terms constant over a step are computed once per step, and the stage-0 derivative
