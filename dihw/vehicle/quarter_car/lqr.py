@@ -57,6 +57,7 @@ def lqr_gains(
 
 
 def _gains(car: QuarterCar, lin, q_acc: float, q_defl: float, q_tyre: float, r: float):
+    """Each design's K (N/m, N/m, N·s/m, N·s/m) from its Riccati equation (lqr_gains)."""
     gains = np.empty((car.size, 4))
     m_s, m_u, b = car.broadcast("m_s"), car.broadcast("m_u"), car.broadcast("b")
     for i in range(car.size):
