@@ -789,19 +789,29 @@ VEHICLE: dict[str, Entry] = {
     "6 269": Bench(_VEHICLE_ENGINE, "6 135–6 269 sims/s"),
     "5 433": Bench(_VEHICLE_ENGINE, "a table 5 433–5 920"),
     "5 920": Bench(_VEHICLE_ENGINE, "a table 5 433–5 920"),
-    "74": Bench(_VEHICLE_ENGINE, "74 and 84 of the 136"),
-    "84": Bench(_VEHICLE_ENGINE, "74 and 84 of the 136"),
-    "2 304": Bench(_VEHICLE_ENGINE, "2 304–4 626 (all 68 below"),
-    "4 626": Bench(_VEHICLE_ENGINE, "2 304–4 626 (all 68 below"),
+    "52": Bench(_VEHICLE_ENGINE, "74, 84 and 52 of the 136"),
+    "74": Bench(_VEHICLE_ENGINE, "74, 84 and 52 of the 136"),
+    "84": Bench(_VEHICLE_ENGINE, "74, 84 and 52 of the 136"),
+    "5 018": Bench(_VEHICLE_ENGINE, "parallel 5 018–6 663 sims/s"),
+    "6 663": Bench(_VEHICLE_ENGINE, "parallel 5 018–6 663 sims/s"),
+    "3 008": Bench(_VEHICLE_ENGINE, "inertial node 3 008–4 150"),
+    "4 798": Bench(_VEHICLE_ENGINE, "first-order node 3 288–4 798"),
+    "3.1": Bench(_VEHICLE_ENGINE, "3.0 and 3.1 s for a"),  # first call, fastest phase
+    "4.1": Bench(_VEHICLE_ENGINE, "4.1 and 4.2 s under"),
+    "4.2": Bench(_VEHICLE_ENGINE, "4.1 and 4.2 s under"),
+    "785": Bench(_VEHICLE_FULLCAR, "785–1 162 in all"),  # the fast phase, batch of 128
+    "1 162": Bench(_VEHICLE_FULLCAR, "785–1 162 in all"),
+    "582": Bench(_VEHICLE_FULLCAR, "582–693 in all"),
+    "693": Bench(_VEHICLE_FULLCAR, "582–693 in all"),
+    "10.4": Bench("pipeline_example.py", "10.7 and 10.4 s wall"),  # main job cold, fast
+    "17.0": Bench("pipeline_example.py", "17.0 and 15.7 s in one process"),
     "4.3": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
     "4.5": Bench(_VEHICLE_ENGINE, "4.3 s (4.6 s CPU) / 4.5 s"),
     # README's main job cold, the fast phase
-    "11.0": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),  # rounded
     "11.5": Bench("pipeline_example.py", "10.98 s and 11.50 s wall"),
     "9.7": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
     "10.3": Bench("pipeline_example.py", "| 2 | 10.3 s, 15.8 s CPU"),
     "15.1": Bench("pipeline_example.py", "| best of 3 | 9.7 s | 15.1 s | 1.55× |"),
-    "15.4": Bench("pipeline_example.py", "| 2 | 10.3 s, 15.8 s CPU | 15.4 s"),
     # the fifth session: shorter stages, every law on every layout, the host's two phases
     "0.4": Input("the CPU time per simulation at which two cores give 5 000/s, ms"),
     "0.70": Bench(_VEHICLE_ENGINE, "0.70–0.75"),  # A/B ratios against the kernel before
