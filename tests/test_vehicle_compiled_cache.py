@@ -128,3 +128,21 @@ def test_a_kernel_serving_for_another_variant_is_caught_and_replaced(monkeypatch
     ref = simulate_quarter_car(car, StepRoad(), duration=0.3, engine="reference")
     assert np.max(np.abs(got.z_s - ref.z_s)) < 1e-9 * np.max(np.abs(ref.z_s))
     assert np.max(np.abs(got.z_s)) > 0.05  # the step moved the body
+
+
+def test_the_crossed_cache_warning_is_shown_not_a_failure_under_the_suite_s_filters():
+    """The suite runs on two workers (README's test command, ``-n 2``), which can save cache
+    entries of one kernel at once; a crossed entry is the engines' designed recovery (the
+    kernel is recompiled, correct), so pyproject's filters show its warning instead of
+    failing whichever test hit it, while any other RuntimeWarning still fails."""
+    import warnings
+
+    import pytest
+
+    warnings.warn(
+        "numba's disk cache served other code for the quarter-car kernel (a test)",
+        RuntimeWarning,
+        stacklevel=1,
+    )
+    with pytest.raises(RuntimeWarning):
+        warnings.warn("another runtime warning", RuntimeWarning, stacklevel=1)
