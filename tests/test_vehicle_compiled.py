@@ -212,6 +212,27 @@ def test_batch_splits_by_variant_and_each_variant_has_its_own_cached_kernel():
     assert len(set(cells)) == len(keys)
 
 
+def _on_the_kernel_deciding_every_law(cases, duration):
+    """simulate_cases with every variant group on the kernel that decides each design's law
+    (the law field MIXED_LAWS), whatever its laws and size."""
+    from dihw.vehicle.quarter_car import compiled
+
+    grouped = compiled.variants
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(
+            compiled,
+            "variants",
+            lambda b: {(*k[:3], compiled.MIXED_LAWS): v for k, v in grouped(b).items()},
+        )
+        return simulate_cases(cases, duration=duration)
+
+
+def _assert_same_histories(got, want, msg=""):
+    for a, b in zip(got, want, strict=True):
+        for field in RECORDED:
+            np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=msg)
+
+
 def test_a_large_group_under_one_law_runs_that_law_s_kernel_with_the_same_numbers(
     monkeypatch,
 ):
@@ -236,23 +257,13 @@ def test_a_large_group_under_one_law_runs_that_law_s_kernel_with_the_same_number
     ]
     assert len(codes) == 10  # every law code but passive's and gear switching's
     road = iso8608_road("C", count=200, seed=3)
-    grouped = compiled.variants
     for name, car in runs:
         ctl = make_controller(name)
         batch = compiled.encode_case(car, ctl, 0 if car.damper_curve is not None else -1, 0)
         assert [k[3] for k in compiled.variants(batch)] == [int(batch.law[0])], name
         cases = [QuarterCarCase(car, road, ctl)]
         own = simulate_cases(cases, duration=0.3)
-        with monkeypatch.context() as m:
-            m.setattr(
-                compiled,
-                "variants",
-                lambda b: {(*k[:3], compiled.MIXED_LAWS): v for k, v in grouped(b).items()},
-            )
-            shared = simulate_cases(cases, duration=0.3)
-        for a, b in zip(own, shared, strict=True):
-            for field in RECORDED:
-                np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=name)
+        _assert_same_histories(own, _on_the_kernel_deciding_every_law(cases, 0.3), name)
     # the small group keeps the shared kernel, and a flag is not a law's code
     monkeypatch.setattr(compiled, "SINGLE_LAW_FROM", 3)
     small = compiled.encode_case(LAYOUTS["table"], make_controller("skyhook"), 0, 0)
@@ -261,7 +272,7 @@ def test_a_large_group_under_one_law_runs_that_law_s_kernel_with_the_same_number
         compiled.variant_kernel(0, True, False, True)
 
 
-def test_law_free_kernel_equals_the_law_kernel_on_passive_designs(monkeypatch):
+def test_law_free_kernel_equals_the_law_kernel_on_passive_designs():
     # the law-free kernel holds the car's c, b and k_gr as the passive law's decide does:
     # the same passive designs through both kernels give the same numbers, bit for bit
     from dihw.vehicle.quarter_car import compiled
@@ -270,13 +281,4 @@ def test_law_free_kernel_equals_the_law_kernel_on_passive_designs(monkeypatch):
     cases = [QuarterCarCase(car, StepRoad()), QuarterCarCase(LAYOUTS["table"], BumpRoad())]
     assert all(key[3] == 0 for key in compiled.variants(compiled.encode_case(car, None, -1, 0)))
     law_free = simulate_cases(cases, duration=0.2)
-    grouped = compiled.variants
-    monkeypatch.setattr(
-        compiled,
-        "variants",
-        lambda b: {(*k[:3], compiled.MIXED_LAWS): v for k, v in grouped(b).items()},
-    )
-    decided = simulate_cases(cases, duration=0.2)
-    for a, b in zip(law_free, decided, strict=True):
-        for name in RECORDED:
-            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    _assert_same_histories(law_free, _on_the_kernel_deciding_every_law(cases, 0.2))
