@@ -1,8 +1,8 @@
 """BLAS on one thread, around the dense and sparse work that gains nothing from more.
 
 A threaded OpenBLAS call leaves its worker threads spinning for a while after it returns
-(measured here: more than 0.13 s, and up to about a second after a Riccati solve), and on
-the 2-core machine they take a core from whatever runs next:
+(measured here: more than 0.13 s after a road's products, and still a second after a
+Riccati solve), and on the 2-core machine they take a core from whatever runs next:
 
 * the compiled vehicle engines start their kernels (and their threads) right after a road
   is sampled or an LQR gain solved: a quarter-car batch run just after took twice the CPU
