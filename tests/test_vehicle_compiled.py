@@ -239,8 +239,8 @@ def test_a_large_group_under_one_law_runs_that_law_s_kernel_with_the_same_number
     """A group of SINGLE_LAW_FROM or more designs under one law runs on a kernel compiled
     for that law alone (its decide inlined on a constant code), and gives the numbers of
     the kernel that decides every law, bit for bit: every law code on the linear car, and
-    the switchable inerter with a table damper, LQR active on an inertial series node and
-    gear switching on a gear with a table damper."""
+    the switchable inerter with a table damper, LQR active on an inertial series node, gear
+    switching on a gear with a table damper and a coil-commanded skyhook."""
     from dihw.vehicle.quarter_car import compiled
 
     monkeypatch.setattr(compiled, "SINGLE_LAW_FROM", 1)
@@ -264,6 +264,22 @@ def test_a_large_group_under_one_law_runs_that_law_s_kernel_with_the_same_number
         cases = [QuarterCarCase(car, road, ctl)]
         own = simulate_cases(cases, duration=0.3)
         _assert_same_histories(own, _on_the_kernel_deciding_every_law(cases, 0.3), name)
+    # a coil-commanded law: its inner law's own kernel, with the coil
+    from dihw.vehicle.coil_driver import CoilControlled, CoilDriver, CurrentDampingMap
+
+    coil = CoilControlled(
+        law=make_controller("skyhook", c_min=300.0, c_max=2300.0),
+        driver=CoilDriver(
+            inductance=0.5, resistance=10.0, voltage_limit=24.0, bandwidth=1e3, current_limit=3.0
+        ),
+        damping_map=CurrentDampingMap.quadratic(2000.0, 2.0, c0=300.0, i_max=3.0),
+        dt=1e-3,
+    )
+    batch = compiled.encode_case(LAYOUTS["parallel"], coil, -1, 0, coil=0)
+    assert list(compiled.variants(batch)) == [(0, False, True, int(batch.law[0]))]
+    cases = [QuarterCarCase(LAYOUTS["parallel"], road, coil)]
+    own = simulate_cases(cases, duration=0.3)
+    _assert_same_histories(own, _on_the_kernel_deciding_every_law(cases, 0.3), "coil")
     # the small group keeps the shared kernel, and a flag is not a law's code
     monkeypatch.setattr(compiled, "SINGLE_LAW_FROM", 3)
     small = compiled.encode_case(LAYOUTS["table"], make_controller("skyhook"), 0, 0)
