@@ -94,9 +94,21 @@ def _timed(fn, repeat: int = 1) -> float:
     return best
 
 
-def _cars(n: int, table: bool) -> QuarterCar:
-    b = np.linspace(0.0, 20.0, n)
-    return QuarterCar(b=b, damper_curve=EDDY if table else None)
+#: The benchmarks' layouts (sections 0 and 6): (name, series branch, gear).
+EVERY_LAYOUT = {
+    "parallel": (None, None),
+    "gear k_gr=-2": (None, GearMechanism(k_gr=-2.0, m_gr=2.0)),
+    "first-order node": (SeriesBranch(k1=2e4, c1=900.0, k2=5e3, c2=400.0), None),
+    "inertial node": (SeriesBranch(c1=900.0, b2=12.0, k2=5e3), None),
+}
+
+
+def _kernel_car(n: int, damper: str, layout: str = "parallel") -> QuarterCar:
+    """``n`` designs (b from 0 to 20 kg) on a layout of :data:`EVERY_LAYOUT`, with the
+    eddy-like table (``damper="table"``) or the car's linear damper."""
+    branch, gear = EVERY_LAYOUT[layout]
+    table = EDDY if damper == "table" else None
+    return QuarterCar(b=np.linspace(0.0, 20.0, n), damper_curve=table, branch=branch, gear=gear)
 
 
 def _kernel_rate(car: QuarterCar, ctl) -> float:
@@ -136,16 +148,10 @@ KERNEL_ROWS = [  # (law, damper, layout); passive rows run the law-free variant 
     ("free_play_inerter", "table", "parallel"),
     ("switchable_inerter", "table", "parallel"),
     ("lqr_semiactive", "table", "parallel"),
-    ("case7", "linear", "series, inertial node"),
+    ("case7", "linear", "inertial node"),
 ]
 #: The threaded batch rows (law, damper): the laws on a table damper are the goal's case.
 BATCH_ROWS = [("passive", "table"), ("passive", "linear"), ("switchable_inerter", "table")]
-
-
-def _kernel_car(n: int, damper: str, layout: str) -> QuarterCar:
-    branch = SeriesBranch(c1=900.0, b2=12.0, k2=5e3) if layout != "parallel" else None
-    table = EDDY if damper == "table" else None
-    return QuarterCar(b=np.linspace(0.0, 20.0, n), damper_curve=table, branch=branch)
 
 
 def kernels(n_serial: int = 40, n_batch: int = 1000) -> None:
@@ -233,15 +239,6 @@ def one_law_kernel(n: int = 40, calls: int = 8) -> None:
         )
 
 
-#: The layouts of section 6: (name, series branch, gear).
-EVERY_LAYOUT = {
-    "parallel": (None, None),
-    "gear k_gr=-2": (None, GearMechanism(k_gr=-2.0, m_gr=2.0)),
-    "first-order node": (SeriesBranch(k1=2e4, c1=900.0, k2=5e3, c2=400.0), None),
-    "inertial node": (SeriesBranch(c1=900.0, b2=12.0, k2=5e3), None),
-}
-
-
 def every_law_and_layout(n_serial: int = 40, n_batch: int = 1000) -> None:
     """Section 6: every built-in law on every layout, table and linear damper."""
     laws = [name for name in sorted(CONTROLLERS) if not name.startswith("case")]
@@ -254,13 +251,11 @@ def every_law_and_layout(n_serial: int = 40, n_batch: int = 1000) -> None:
         f"calls, and its CPU ms per simulation; {big_kernel})"
     )
     short = []
-    for layout, (branch, gear) in EVERY_LAYOUT.items():
+    for layout in EVERY_LAYOUT:
         for damper in ("table", "linear"):
 
-            def car(n, branch=branch, gear=gear, damper=damper):
-                curve = EDDY if damper == "table" else None
-                b = np.linspace(0.0, 20.0, n)
-                return QuarterCar(b=b, damper_curve=curve, branch=branch, gear=gear)
+            def car(n, layout=layout, damper=damper):
+                return _kernel_car(n, damper, layout)
 
             base = _kernel_inputs(car(n_serial), "passive")
             compiled.run_compiled(*base, record=False, specialise=False)
@@ -323,17 +318,17 @@ def quarter_car_batch(n: int = 1000, n_ref: int = 8) -> None:
         f"   {'law':<30}{'damper':<8}{'compiled sims/s':>16}{'step road':>12}"
         f"{'reference sims/s':>18}{'ratio':>8}"
     )
-    case_metrics([QuarterCarCase(_cars(64, True), ROAD)], duration=0.01)  # compile
+    case_metrics([QuarterCarCase(_kernel_car(64, "table"), ROAD)], duration=0.01)  # compile
     for law in laws:
         for table in (True, False):
             ctl = make_controller(law)
-            cases = [QuarterCarCase(_cars(n, table), ROAD, ctl)]
+            cases = [QuarterCarCase(_kernel_car(n, "table" if table else "linear"), ROAD, ctl)]
             fast = _timed(lambda cases=cases: case_metrics(cases))
             kernel = _kernel_rate(cases[0].car, ctl)
             if law in ("passive", "free_play_inerter", "lqr_semiactive") and table:
                 ref = _timed(
                     lambda ctl=ctl: simulate_quarter_car(
-                        _cars(n_ref, True), ROAD, controller=ctl, engine="reference"
+                        _kernel_car(n_ref, "table"), ROAD, controller=ctl, engine="reference"
                     )
                 )
                 ref_rate = n_ref / ref
