@@ -696,6 +696,17 @@ def _damper_overload(v_r, m, use_table, gear, tv, tf, ts, lo, hi, e, j):
     return either
 
 
+@numba.njit(inline="always", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _law_rows(p, car):
+    # the law's parameter row and the car row as tuples: the decide, a call of its own,
+    # then takes them in registers, without the reference counting of array arguments
+    # (measured 1.2–2× faster); inlined into each caller (numba's IR), so nothing of its own
+    pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
+    pt = (*pt, p[12], p[13])
+    ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
+    return pt, ct
+
+
 def _law(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
     """(c N·s/m, b kg, force N, k_gr) of the design's law for the step (compiled by its
     overload): with ``law_code`` :data:`MIXED_LAWS`, the design's law ``law`` decided by
@@ -712,19 +723,13 @@ def _law_overload(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_pre
         return car[3], car[5], 0.0, car[7]
 
     def decide(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
-        # the rows as tuples: the decide, a call of its own, then takes them in registers,
-        # without the reference counting of array arguments (measured 1.2–2× faster)
-        pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
-        pt = (*pt, p[12], p[13])
-        ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
+        pt, ct = _law_rows(p, car)
         return decide_state(law, pt, ct, z_s, z_u, v_s, v_u, zg, as_prev, au_prev)
 
     def decide_one(law_code, law, p, car, z_s, z_u, v_s, v_u, zg, as_prev, au_prev):
         # the same decide inlined, on the variant's constant code: the call, its argument
         # passing and the other laws' branches are gone (1.06–1.23× on a whole simulation)
-        pt = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11])
-        pt = (*pt, p[12], p[13])
-        ct = (car[0], car[1], car[2], car[3], car[4], car[5], car[6], car[7])
+        pt, ct = _law_rows(p, car)
         return decide_law(law_code, pt, ct, z_s, z_u, v_s, v_u, zg, as_prev, au_prev)
 
     if isinstance(law_code, types.IntegerLiteral) and law_code.literal_value != MIXED_LAWS:
